@@ -1,0 +1,21 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>middleway_controller</name>
+  <version>0.1.0</version>
+  <description>The middleway law: prevailing speed from radar, the speed selector between the
+    posted limit and traffic, a ramp, a P controller and a control barrier function, as nodelets.</description>
+  <maintainer email="middleway@example.org">middleway developers</maintainer>
+  <license>MIT</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <depend>std_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>can_to_ros</depend>
+  <depend>gps2vsl</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>dynamic_reconfigure</depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rosunit</test_depend>
+</package>
