@@ -5,5 +5,8 @@ cmake_minimum_required(VERSION 3.16)
 project(middleway_workspace)
 
 set(CATKIN_TOPLEVEL TRUE)
-find_package(catkin REQUIRED)
+# Tells catkin's config to load its whole workspace machinery (all.cmake), as toplevel.cmake does.
+set(CATKIN_TOPLEVEL_FIND_PACKAGE TRUE)
+find_package(catkin REQUIRED NO_POLICY_SCOPE)
+unset(CATKIN_TOPLEVEL_FIND_PACKAGE)
 catkin_workspace()
