@@ -1,6 +1,6 @@
 # One of the 16 radar tracks (TRACK_A_i 0x180+i with TRACK_B_i 0x190+i).
 uint8 index                # 0..15
-bool valid                 # TRACK_A.VALID and the distance checks of can_to_ros (see README)
+bool valid                 # TRACK_A.VALID as the radar sent it (consumers add their own range checks)
 bool new_track             # TRACK_A.NEW_TRACK
 float64 long_dist_m        # longitudinal distance ahead of the radar
 float64 lat_dist_m         # lateral distance, positive to the left
