@@ -11,3 +11,6 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   CATKIN_DEPENDS message_runtime std_msgs)
+
+# SocketCAN source/sink and the ACC_CONTROL sender keep their targets in their own file.
+include(cmake/vehicle_io.cmake OPTIONAL)
