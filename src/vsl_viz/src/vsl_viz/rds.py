@@ -1,0 +1,416 @@
+"""Roadside radar (RDS) speed field and the latency analysis of the middleway paper.
+
+ROS-free core of ``rosrun vsl_viz rds_latency``: load an RDS file (30 s bins per station and
+lane, mph), filter bad data by a written-down rule, estimate the prevailing speed along a
+trajectory in the paper's three ways, drive virtual probes through the field, and summarise
+the estimation error per latency.
+
+Conventions:
+- positions are I-24 mile markers (mi), westbound travel means decreasing mile marker;
+- times are unix seconds (UTC); a bin's time stamp is the END of its 30 s interval, i.e. the
+  moment the bin is reported;
+- speeds are mph throughout (the unit of the data and of the paper's figures).
+
+Bad-data rule (counted in ``SpeedField.quality``, never interpolated over):
+- a speed is unusable when it is blank/NaN, negative, or above ``MAX_VALID_SPEED_MPH``
+  (100 mph); 0 mph is kept (a vehicle standing on the sensor in stop-and-go);
+- a (station, bin) with no row in the file is unusable ("absent bin");
+- an estimate that needs an unusable point is not made: that trajectory point is excluded
+  from the statistics and counted under the reason ``unusable_rds_point``;
+- a run of >= ``DROPOUT_MIN_BINS`` consecutive unusable bins at one station is counted as a
+  station dropout (it is already excluded point by point; the count tells how much).
+"""
+
+import csv
+import math
+
+import numpy as np
+
+BIN_S = 30.0
+MAX_VALID_SPEED_MPH = 100.0
+DROPOUT_MIN_BINS = 2
+LANES = (1, 2, 3, 4)
+
+# Reasons a trajectory point gets no estimate (the keys of the exclusion counts).
+REASON_OUTSIDE_STATIONS = "outside_station_range"
+REASON_NO_BIN = "no_bin_at_time"
+REASON_UNUSABLE = "unusable_rds_point"
+
+
+class RdsInputError(ValueError):
+    """The RDS file (or an argument about it) cannot be used; the message says why."""
+
+
+class SpeedField:
+    """Speeds on a station x bin grid; NaN where the data is unusable.
+
+    station_mm: (S,) ascending station mile markers
+    bin_end_s: (T,) bin end times, uniform BIN_S apart
+    speed_mph: (S, T), NaN where unusable
+    quality: counts of the bad-data rule (see module doc)
+    """
+
+    def __init__(self, station_mm, bin_end_s, speed_mph, quality=None, lane=None, source=None):
+        self.station_mm = np.asarray(station_mm, dtype=float)
+        self.bin_end_s = np.asarray(bin_end_s, dtype=float)
+        self.speed_mph = np.asarray(speed_mph, dtype=float)
+        if self.station_mm.ndim != 1 or self.station_mm.size < 2:
+            raise RdsInputError("the speed field needs at least 2 stations")
+        if np.any(np.diff(self.station_mm) <= 0):
+            raise RdsInputError("station mile markers must be strictly ascending")
+        if self.bin_end_s.ndim != 1 or self.bin_end_s.size < 2:
+            raise RdsInputError("the speed field needs at least 2 time bins")
+        if not np.allclose(np.diff(self.bin_end_s), BIN_S):
+            raise RdsInputError("bins must be uniformly %g s apart" % BIN_S)
+        if self.speed_mph.shape != (self.station_mm.size, self.bin_end_s.size):
+            raise RdsInputError("speed grid shape %s does not match %d stations x %d bins"
+                                % (self.speed_mph.shape, self.station_mm.size, self.bin_end_s.size))
+        self.quality = dict(quality or {})
+        self.lane = lane
+        self.source = source
+
+    @property
+    def t0_s(self):
+        return float(self.bin_end_s[0])
+
+    @property
+    def t_end_s(self):
+        return float(self.bin_end_s[-1])
+
+    # -- indexing -------------------------------------------------------------------------
+    def station_bracket(self, x_mm):
+        """Index i of the stations [i, i+1] around each x; -1 outside the station range."""
+        x = np.asarray(x_mm, dtype=float)
+        i = np.searchsorted(self.station_mm, x, side="right") - 1
+        i = np.where(x == self.station_mm[-1], self.station_mm.size - 2, i)
+        ok = (x >= self.station_mm[0]) & (x <= self.station_mm[-1]) & np.isfinite(x)
+        return np.where(ok, i, -1)
+
+    def newest_bin(self, t_s):
+        """Index of the newest bin reported at or before t (bin end <= t); -1 before the first
+        bin, and -1 after the last bin + BIN_S (the file says nothing about that time)."""
+        t = np.asarray(t_s, dtype=float)
+        with np.errstate(invalid="ignore"):
+            j = np.floor((t - self.t0_s) / BIN_S + 1e-9)
+        j = np.where(np.isfinite(j), j, -1).astype(int)
+        ok = (j >= 0) & (j <= self.bin_end_s.size - 1) & (t < self.t_end_s + BIN_S)
+        return np.where(ok, j, -1)
+
+
+def _mean_of(field, idx_s, idx_t, need):
+    """Mean of field.speed_mph at the given index pairs; NaN where any is unusable.
+
+    idx_s, idx_t: lists of (N,) index arrays (one per point to average), -1 = not available.
+    need: (N,) bool, False where the caller already knows no estimate exists.
+    """
+    n = need.size
+    vals = np.full((len(idx_s), n), np.nan)
+    for k, (si, ti) in enumerate(zip(idx_s, idx_t)):
+        ok = need & (si >= 0) & (ti >= 0)
+        vals[k, ok] = field.speed_mph[si[ok], ti[ok]]
+    with np.errstate(invalid="ignore"):
+        return vals.mean(axis=0)  # NaN propagates: one unusable point -> no estimate
+
+
+def _reasons(est, in_space, in_time):
+    """Per-point reason code: '' where est exists."""
+    out = np.full(est.shape, "", dtype=object)
+    out[~np.isfinite(est)] = REASON_UNUSABLE
+    out[~in_time] = REASON_NO_BIN
+    out[~in_space] = REASON_OUTSIDE_STATIONS
+    return out
+
+
+def estimate_ideal(field, x_mm, t_s):
+    """Ideal (not available in real time): mean of the 4 RDS points around (x, t): the two
+    stations bracketing x at the two bins bracketing t (newest bin <= t and the next one)."""
+    x = np.atleast_1d(np.asarray(x_mm, dtype=float))
+    t = np.atleast_1d(np.asarray(t_s, dtype=float))
+    i = field.station_bracket(x)
+    j = field.newest_bin(t)
+    in_space = i >= 0
+    in_time = (j >= 0) & (j + 1 <= field.bin_end_s.size - 1)
+    need = in_space & in_time
+    i1 = np.where(need, i + 1, -1)
+    j1 = np.where(need, j + 1, -1)
+    est = _mean_of(field, [i, i1, i, i1], [j, j, j1, j1], need)
+    est[~need] = np.nan
+    return est, _reasons(est, in_space, in_time)
+
+
+def estimate_with_latency(field, x_mm, t_s, latency_s):
+    """Real time (latency 0) or latency L: mean of the two stations bracketing x at the newest
+    bin reported at or before t - L."""
+    if latency_s < 0:
+        raise RdsInputError("latency must be >= 0 s, got %g" % latency_s)
+    x = np.atleast_1d(np.asarray(x_mm, dtype=float))
+    t = np.atleast_1d(np.asarray(t_s, dtype=float))
+    i = field.station_bracket(x)
+    j = field.newest_bin(t - latency_s)
+    # Past the end of the file the newest bin is unknown (the file may simply stop).
+    j = np.where(t < field.t_end_s + BIN_S, j, -1)
+    in_space = i >= 0
+    in_time = j >= 0
+    need = in_space & in_time
+    i1 = np.where(need, i + 1, -1)
+    est = _mean_of(field, [i, i1], [j, j], need)
+    est[~need] = np.nan
+    return est, _reasons(est, in_space, in_time)
+
+
+# -- loading ------------------------------------------------------------------------------
+
+def _parse_float(text, what, line_no, path):
+    try:
+        return float(text)
+    except ValueError:
+        raise RdsInputError("%s:%d: %s is not a number: %r" % (path, line_no, what, text))
+
+
+def load_rds(path, lane=1):
+    """Reads an RDS CSV in the layout of the ASMx export and returns the SpeedField of one
+    lane, with the bad-data rule applied and counted. Raises RdsInputError on bad input."""
+    if lane not in LANES:
+        raise RdsInputError("--lane must be one of %s, got %r" % (LANES, lane))
+    col = "lane%d_speed" % lane
+    try:
+        fh = open(path, newline="")
+    except OSError as e:
+        raise RdsInputError("cannot read RDS file %s: %s" % (path, e.strerror or e))
+    with fh:
+        reader = csv.DictReader(fh)
+        if reader.fieldnames is None:
+            raise RdsInputError("%s: empty file (expected a CSV header)" % path)
+        missing = [c for c in ("milemarker", "time_unix_fix", col) if c not in reader.fieldnames]
+        if missing:
+            raise RdsInputError("%s: missing column(s) %s; header is %s"
+                                % (path, ", ".join(missing), ",".join(reader.fieldnames)))
+        rows = []
+        for line_no, r in enumerate(reader, start=2):
+            mm = _parse_float(r["milemarker"], "milemarker", line_no, path)
+            t = _parse_float(r["time_unix_fix"], "time_unix_fix", line_no, path)
+            if not (math.isfinite(mm) and math.isfinite(t)):
+                raise RdsInputError("%s:%d: milemarker/time must be finite" % (path, line_no))
+            raw = (r[col] or "").strip()
+            v = float("nan") if raw == "" else _parse_float(raw, col, line_no, path)
+            rows.append((mm, t, v))
+    if not rows:
+        raise RdsInputError("%s: no data rows" % path)
+    data = np.array(rows, dtype=float)
+    return field_from_rows(data[:, 0], data[:, 1], data[:, 2], lane=lane, source=str(path))
+
+
+def field_from_rows(mm, t, v, lane=None, source=None):
+    """Builds the SpeedField from per-row (station mile marker, bin end time, speed) and
+    applies the bad-data rule. Rows off the 30 s grid are refused (the file is not in the
+    expected layout)."""
+    mm = np.asarray(mm, dtype=float)
+    t = np.asarray(t, dtype=float)
+    v = np.asarray(v, dtype=float)
+    stations = np.unique(mm)
+    t0, t1 = t.min(), t.max()
+    off = np.abs((t - t0) / BIN_S - np.round((t - t0) / BIN_S))
+    if np.any(off > 1e-6):
+        bad = t[off > 1e-6][0]
+        raise RdsInputError("%s: time %r is not on the %g s grid of the file (first bin %r)"
+                            % (source, bad, BIN_S, t0))
+    n_bins = int(round((t1 - t0) / BIN_S)) + 1
+    if stations.size < 2 or n_bins < 2:
+        raise RdsInputError("%s: needs at least 2 stations and 2 bins, has %d and %d"
+                            % (source, stations.size, n_bins))
+    bins = t0 + BIN_S * np.arange(n_bins)
+    si = np.searchsorted(stations, mm)
+    ti = np.round((t - t0) / BIN_S).astype(int)
+
+    blank = ~np.isfinite(v)
+    negative = np.isfinite(v) & (v < 0)
+    too_fast = np.isfinite(v) & (v > MAX_VALID_SPEED_MPH)
+    usable = ~(blank | negative | too_fast)
+
+    grid = np.full((stations.size, n_bins), np.nan)
+    seen = np.zeros(grid.shape, dtype=int)
+    np.add.at(seen, (si, ti), 1)
+    # A (station, bin) reported twice with different usable speeds is contradictory: unusable.
+    dup_cells = seen > 1
+    first = np.full(grid.shape, np.nan)
+    conflict = np.zeros(grid.shape, dtype=bool)
+    for k in np.nonzero(usable)[0]:
+        a, b = si[k], ti[k]
+        if np.isnan(first[a, b]):
+            first[a, b] = v[k]
+        elif first[a, b] != v[k]:
+            conflict[a, b] = True
+    grid[:] = first
+    # A cell with any unusable report stays unusable only if it has no usable one.
+    grid[conflict] = np.nan
+
+    absent = seen == 0
+    whole_gap = np.all(absent, axis=0)
+    unusable_cell = ~np.isfinite(grid)
+    dropouts = []
+    for s in range(stations.size):
+        run = 0
+        for b in range(n_bins + 1):
+            if b < n_bins and unusable_cell[s, b]:
+                run += 1
+                continue
+            if run >= DROPOUT_MIN_BINS:
+                dropouts.append((float(stations[s]), float(bins[b - run]), run))
+            run = 0
+    quality = {
+        "rule": ("unusable: blank, negative or > %g mph speeds and absent bins; 0 mph kept; "
+                 "no interpolation; station dropout = >= %d consecutive unusable bins"
+                 % (MAX_VALID_SPEED_MPH, DROPOUT_MIN_BINS)),
+        "rows": int(v.size),
+        "stations": int(stations.size),
+        "bins": int(n_bins),
+        "grid_cells": int(grid.size),
+        "blank_speed": int(blank.sum()),
+        "negative_speed": int(negative.sum()),
+        "over_100_mph": int(too_fast.sum()),
+        "zero_speed_kept": int((usable & (v == 0)).sum()),
+        "absent_bins": int(absent.sum()),
+        "whole_corridor_gap_bins": int(whole_gap.sum()),
+        "duplicate_cells": int(dup_cells.sum()),
+        "conflicting_duplicates": int(conflict.sum()),
+        "usable_cells": int(np.isfinite(grid).sum()),
+        "unusable_cells": int(unusable_cell.sum()),
+        "station_dropouts": len(dropouts),
+        "station_dropout_bins": int(sum(d[2] for d in dropouts)),
+        "station_dropouts_excluding_whole_gaps": int(sum(
+            1 for d in dropouts
+            if not np.all(whole_gap[int(round((d[1] - t0) / BIN_S)):
+                                    int(round((d[1] - t0) / BIN_S)) + d[2]]))),
+        "dropout_list": [{"station_mm": d[0], "from_bin_end_s": d[1], "bins": d[2]}
+                         for d in dropouts],
+    }
+    return SpeedField(stations, bins, grid, quality=quality, lane=lane, source=source)
+
+
+# -- virtual probes -----------------------------------------------------------------------
+
+def drive_probe(field, t_start_s, from_mm=70.0, to_mm=53.0, step_s=1.0, max_duration_s=None):
+    """Drives one virtual westbound probe through the speed field from from_mm towards to_mm.
+
+    The probe moves at the ideal estimate at its point (mean of the 4 RDS points around it).
+    Where that is not available because a point is unusable, it moves at the mean of the
+    usable ones among the 4; with none usable it holds its last speed (waits at its start
+    when it has none yet). The seconds driven on
+    such a fallback are returned (it affects only where the probe is, never an estimate).
+    It stops at to_mm, at the westernmost station, or when the file ends.
+    Returns (t_s array, x_mm array, fallback_s, finished).
+    """
+    if from_mm <= to_mm:
+        raise RdsInputError("westbound probes need --from-mm > --to-mm")
+    end_mm = max(to_mm, field.station_mm[0])
+    start_mm = min(from_mm, field.station_mm[-1])
+    if start_mm <= end_mm:
+        raise RdsInputError("the probe range MM %g-%g does not overlap the stations MM %g-%g"
+                            % (from_mm, to_mm, field.station_mm[0], field.station_mm[-1]))
+    t_stop = field.t_end_s if max_duration_s is None else min(field.t_end_s,
+                                                                t_start_s + max_duration_s)
+    ts, xs = [], []
+    x, t = start_mm, float(t_start_s)
+    v_last = None
+    fallback_s = 0.0
+    S = field.station_mm
+    grid = field.speed_mph
+    n_bins = field.bin_end_s.size
+    while t <= t_stop:
+        ts.append(t)
+        xs.append(x)
+        if x <= end_mm:
+            return np.array(ts), np.array(xs), fallback_s, True
+        i = int(np.searchsorted(S, x, side="right") - 1)
+        i = min(max(i, 0), S.size - 2)
+        j = int(math.floor((t - field.t0_s) / BIN_S + 1e-9))
+        j = min(max(j, 0), n_bins - 2)
+        pts = (grid[i, j], grid[i + 1, j], grid[i, j + 1], grid[i + 1, j + 1])
+        good = [p for p in pts if math.isfinite(p)]
+        if len(good) == 4:
+            v = sum(good) / 4.0
+        else:
+            fallback_s += step_s
+            v = sum(good) / len(good) if good else (v_last if v_last is not None else 0.0)
+        v_last = v
+        x = max(end_mm, x - v * step_s / 3600.0)
+        t += step_s
+    return np.array(ts), np.array(xs), fallback_s, False
+
+
+def probe_start_times(field, every_s=120.0):
+    """One probe every `every_s` from the first bin of the morning; the last start leaves a
+    probe at least one bin to drive."""
+    return np.arange(field.t0_s, field.t_end_s - BIN_S, every_s)
+
+
+# -- statistics ---------------------------------------------------------------------------
+
+def error_stats(err_mph):
+    """std, mean (signed), mean |e|, p95 |e| and n of an error sample (mph)."""
+    e = np.asarray(err_mph, dtype=float)
+    e = e[np.isfinite(e)]
+    if e.size == 0:
+        return {"n": 0, "std_mph": None, "mean_mph": None, "mean_abs_mph": None,
+                "p95_abs_mph": None}
+    return {
+        "n": int(e.size),
+        "std_mph": float(np.std(e)),
+        "mean_mph": float(np.mean(e)),
+        "mean_abs_mph": float(np.mean(np.abs(e))),
+        "p95_abs_mph": float(np.percentile(np.abs(e), 95)),
+    }
+
+
+def analyse(field, t_s, x_mm, latencies_s, traj_id=None):
+    """Estimates along the given trajectory points and their errors against the ideal.
+
+    Statistics are over the common set of points where the ideal and every requested latency
+    have an estimate, so that the latencies are compared on the same points. Returns a dict
+    with per-point arrays (ideal, estimates, errors, common mask), per-latency stats and
+    exclusion counts by reason.
+    """
+    t = np.asarray(t_s, dtype=float)
+    x = np.asarray(x_mm, dtype=float)
+    ideal, ideal_why = estimate_ideal(field, x, t)
+    est = {}
+    why = {}
+    for L in latencies_s:
+        est[L], why[L] = estimate_with_latency(field, x, t, L)
+    common = np.isfinite(ideal)
+    for L in latencies_s:
+        common &= np.isfinite(est[L])
+    stats = {}
+    for L in latencies_s:
+        s = error_stats(est[L][common] - ideal[common])
+        own = np.isfinite(ideal) & np.isfinite(est[L])
+        s["n_own"] = int(own.sum())
+        s["std_mph_own"] = error_stats(est[L][own] - ideal[own])["std_mph"]
+        stats[L] = s
+
+    def count(reasons):
+        out = {}
+        for r in reasons[reasons != ""]:
+            out[r] = out.get(r, 0) + 1
+        return out
+
+    excluded = {"ideal": count(ideal_why)}
+    for L in latencies_s:
+        excluded["latency_%gs" % L] = count(why[L])
+    return {
+        "t_s": t, "x_mm": x, "traj_id": traj_id, "ideal": ideal, "estimates": est,
+        "common": common, "stats": stats, "excluded": excluded,
+        "points": int(t.size), "points_scored": int(common.sum()),
+    }
+
+
+def parse_latencies(text):
+    """'0,60,120,300' -> [0.0, 60.0, 120.0, 300.0] (seconds, unique, ascending)."""
+    try:
+        vals = [float(p) for p in text.split(",") if p.strip() != ""]
+    except ValueError:
+        raise RdsInputError("--latency takes seconds separated by commas, e.g. 0,60,120,300; "
+                            "got %r" % text)
+    if not vals or any((not math.isfinite(v)) or v < 0 for v in vals):
+        raise RdsInputError("--latency needs one or more latencies >= 0 s, got %r" % text)
+    return sorted(set(vals))
