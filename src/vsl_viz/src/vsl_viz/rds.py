@@ -366,7 +366,8 @@ def analyse(field, t_s, x_mm, latencies_s, traj_id=None):
     """Estimates along the given trajectory points and their errors against the ideal.
 
     Statistics are over the common set of points where the ideal and every requested latency
-    have an estimate, so that the latencies are compared on the same points. Returns a dict
+    have an estimate, so that the latencies are compared on the same points (a latency that
+    has no estimate at any point is left out of that set and reported with n = 0). Returns a dict
     with per-point arrays (ideal, estimates, errors, common mask), per-latency stats and
     exclusion counts by reason.
     """
@@ -377,9 +378,12 @@ def analyse(field, t_s, x_mm, latencies_s, traj_id=None):
     why = {}
     for L in latencies_s:
         est[L], why[L] = estimate_with_latency(field, x, t, L)
+    # A latency with no estimate anywhere (a drive shorter than the latency, at the start of
+    # the file) is reported with n = 0 instead of emptying the common set of the others.
     common = np.isfinite(ideal)
     for L in latencies_s:
-        common &= np.isfinite(est[L])
+        if np.any(np.isfinite(ideal) & np.isfinite(est[L])):
+            common &= np.isfinite(est[L])
     stats = {}
     for L in latencies_s:
         s = error_stats(est[L][common] - ideal[common])

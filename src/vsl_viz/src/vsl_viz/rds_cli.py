@@ -182,6 +182,11 @@ def format_table(stats, latencies):
     for L in latencies:
         s = stats[L]
         paper = PAPER_STD_MPH.get(L)
+        if s["n"] == 0:
+            lines.append("%-16s %8s %8s %9s %9s %8d  %s" % (
+                latency_label(L), "-", "-", "-", "-", 0,
+                "%.2f" % paper if paper is not None else "-"))
+            continue
         lines.append("%-16s %8.2f %8.2f %9.2f %9.2f %8d  %s" % (
             latency_label(L), s["std_mph"], s["mean_mph"], s["mean_abs_mph"],
             s["p95_abs_mph"], s["n"], "%.2f" % paper if paper is not None else "-"))

@@ -64,9 +64,10 @@ def plot_trajectory(path, result, mask, title, latencies_s):
 def plot_error_distributions(path, result, title, latencies_s, paper_std=None):
     """Distribution of the error (estimate - ideal) per latency, on the common scored points."""
     common = result["common"]
+    latencies_s = [L for L in latencies_s if result["stats"][L]["n"] > 0]
     errs = [result["estimates"][L][common] - result["ideal"][common] for L in latencies_s]
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5))
-    lim = max(5.0, max(float(np.percentile(np.abs(e), 99.5)) if e.size else 0 for e in errs))
+    lim = max([5.0] + [float(np.percentile(np.abs(e), 99.5)) for e in errs if e.size])
     bins = np.linspace(-lim, lim, 81)
     for k, (L, e) in enumerate(zip(latencies_s, errs)):
         s = result["stats"][L]
