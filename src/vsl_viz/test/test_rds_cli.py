@@ -65,6 +65,8 @@ def test_probes_end_to_end(rds_csv, tmp_path):
         assert e["mean_mph"] == pytest.approx(mean)
         assert e["std_mph"] == pytest.approx(0.0, abs=1e-9)
     assert s["data_quality"]["unusable_cells"] == 0
+    per = s["per_trajectory_std"]["300"]
+    assert per["trajectories"] >= 5 and per["median_std_mph"] == pytest.approx(0.0, abs=1e-9)
     for png in ("trajectory.png", "error_distributions.png", "speed_field.png"):
         data = (out / png).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10000

@@ -408,6 +408,15 @@ def analyse(field, t_s, x_mm, latencies_s, traj_id=None):
     }
 
 
+def latency_label(latency_s):
+    """0 -> 'real time', 120 -> '2 min latency', 45 -> '45 s latency'."""
+    if latency_s == 0:
+        return "real time"
+    if latency_s % 60 == 0:
+        return "%d min latency" % (latency_s // 60)
+    return "%g s latency" % latency_s
+
+
 def parse_latencies(text):
     """'0,60,120,300' -> [0.0, 60.0, 120.0, 300.0] (seconds, unique, ascending)."""
     try:

@@ -18,6 +18,7 @@ import sys
 import numpy as np
 
 from . import rds
+from .rds import latency_label
 
 # The paper's figures (one trajectory, I-24 westbound, 2023-08-29): std of the error, mph.
 PAPER_STD_MPH = {0.0: 2.35, 60.0: 7.45, 120.0: 10.35, 300.0: 12.91}
@@ -156,6 +157,28 @@ def choose_plot_probe(result, ids, requested):
     return best
 
 
+def per_trajectory_std(result, ids, latencies, min_points=60):
+    """Spread of the per-trajectory std over the trajectories (the paper's figure is the std
+    along one trajectory): median and quartiles over trajectories with >= min_points scored."""
+    per = {L: [] for L in latencies}
+    for k in np.unique(ids):
+        m = (ids == k) & result["common"]
+        if m.sum() < min_points:
+            continue
+        for L in latencies:
+            e = result["estimates"][L][m] - result["ideal"][m]
+            if np.isfinite(e).all():
+                per[L].append(float(np.std(e)))
+    out = {}
+    for L in latencies:
+        v = np.array(per[L])
+        out["%g" % L] = None if v.size == 0 else {
+            "trajectories": int(v.size), "median_std_mph": float(np.median(v)),
+            "p25_std_mph": float(np.percentile(v, 25)),
+            "p75_std_mph": float(np.percentile(v, 75))}
+    return out
+
+
 def write_estimates_csv(path, result, ids, latencies):
     cols = ["trajectory", "t_s", "x_mm", "ideal_mph"] + \
         ["latency_%gs_mph" % L for L in latencies] + ["scored"]
@@ -175,7 +198,6 @@ def _fmt(v):
 
 
 def format_table(stats, latencies):
-    from .rds_plots import latency_label
     lines = ["%-16s %8s %8s %9s %9s %8s  %s" % ("estimate", "std", "mean", "mean|e|", "p95|e|",
                                                "n", "paper std"),
              "%-16s %8s %8s %9s %9s %8s  %s" % ("", "mph", "mph", "mph", "mph", "", "mph")]
@@ -242,11 +264,16 @@ def run(argv=None):
     result["traj_ids"] = ids
     plot_id = choose_plot_probe(result, ids, args.plot_probe if not args.bag else None)
 
+    per_traj = per_trajectory_std(result, ids, latencies)
+    pm = ids == plot_id
+    plot_stats = {"%g" % L: rds.error_stats(result["estimates"][L][pm & result["common"]]
+                                            - result["ideal"][pm & result["common"]])
+                  for L in latencies}
     os.makedirs(args.out, exist_ok=True)
     quality = dict(field.quality)
     summary = {
         "tool": "vsl_viz rds_latency",
-        "rds_file": os.path.abspath(args.rds_csv),
+        "rds_file": args.rds_csv,
         "rds_sha256": _sha256(args.rds_csv),
         "lane": args.lane,
         "rds_time_range_utc": [_utc(field.t0_s), _utc(field.t_end_s)],
@@ -266,8 +293,10 @@ def run(argv=None):
         "excluded_points": result["excluded"],
         "latencies_s": latencies,
         "errors": {("%g" % L): result["stats"][L] for L in latencies},
+        "per_trajectory_std": per_traj,
         "paper_std_mph": {("%g" % L): v for L, v in PAPER_STD_MPH.items()},
         "plot_trajectory": int(plot_id),
+        "plot_trajectory_errors": plot_stats,
     }
     with open(os.path.join(args.out, "summary.json"), "w") as fh:
         json.dump(summary, fh, indent=2)
@@ -276,7 +305,6 @@ def run(argv=None):
     if not args.no_plots:
         from . import rds_plots
         name = os.path.basename(args.rds_csv)
-        pm = ids == plot_id
         what = ("drive bag %s" % os.path.basename(args.bag)) if args.bag else \
             "virtual probe %d" % plot_id
         rds_plots.plot_trajectory(
@@ -309,6 +337,15 @@ def run(argv=None):
                  result["points"]))
     print("scored %d points (excluded: %s)" % (result["points_scored"], result["excluded"]))
     print(format_table(result["stats"], latencies))
+    if not args.bag:
+        print("std along one probe (median [quartiles] over probes): " + ", ".join(
+            "%s %.2f [%.2f-%.2f]" % (latency_label(L), p["median_std_mph"], p["p25_std_mph"],
+                                     p["p75_std_mph"])
+            for L, p in ((L, per_traj["%g" % L]) for L in latencies) if p))
+    if not args.bag:
+        print("std along the plotted probe %d: %s" % (plot_id, ", ".join(
+            "%s %.2f" % (latency_label(L), plot_stats["%g" % L]["std_mph"])
+            for L in latencies if plot_stats["%g" % L]["n"])))
     print("wrote %s" % os.path.join(args.out, "summary.json"))
     return 0
 

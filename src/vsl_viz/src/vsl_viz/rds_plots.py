@@ -4,6 +4,8 @@ import datetime
 
 import numpy as np
 
+from .rds import latency_label
+
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.dates as mdates  # noqa: E402
@@ -18,14 +20,6 @@ except Exception:  # pragma: no cover - depends on the machine's tzdata
     LOCAL_TZ_NAME = "UTC"
 
 COLORS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2"]
-
-
-def latency_label(latency_s):
-    if latency_s == 0:
-        return "real time"
-    if latency_s % 60 == 0:
-        return "%d min latency" % (latency_s // 60)
-    return "%g s latency" % latency_s
 
 
 def _dates(t_s):
