@@ -57,3 +57,13 @@ def test_shipped_mornings_have_the_documented_quirks(day, lane, blank, negative,
             q["whole_corridor_gap_bins"], q["zero_speed_kept"]) == \
         (blank, negative, over_100, absent, gap_bins, zero)
     assert q["unusable_cells"] == blank + negative + over_100 + absent
+
+
+def test_station_dropouts_of_the_first_morning():
+    q = rds.load_rds(os.path.join(DATA, "2024-07-08.csv"), 1).quality
+    # every station drops out in the whole-corridor gap; MM 56.99 once more: blank at
+    # 12:22:00 and 12:22:30 UTC
+    assert q["station_dropouts"] == 50
+    alone = [d for d in q["dropout_list"] if not d["whole_corridor_gap"]]
+    assert alone == [{"station_mm": 56.99, "from_bin_end_s": 1720441320.0, "bins": 2,
+                      "whole_corridor_gap": False}]

@@ -200,6 +200,26 @@ def load_rds(path, lane=1):
     return field_from_rows(data[:, 0], data[:, 1], data[:, 2], lane=lane, source=str(path))
 
 
+def _station_dropouts(unusable, whole_gap):
+    """Runs of >= DROPOUT_MIN_BINS unusable bins per station: (station index, first bin,
+    length, whether the run lies entirely in a whole-corridor gap)."""
+    out = []
+    n_bins = unusable.shape[1]
+    for s in range(unusable.shape[0]):
+        b = 0
+        while b < n_bins:
+            if not unusable[s, b]:
+                b += 1
+                continue
+            e = b
+            while e < n_bins and unusable[s, e]:
+                e += 1
+            if e - b >= DROPOUT_MIN_BINS:
+                out.append((s, b, e - b, bool(np.all(whole_gap[b:e]))))
+            b = e
+    return out
+
+
 def field_from_rows(mm, t, v, lane=None, source=None):
     """Builds the SpeedField from per-row (station mile marker, bin end time, speed) and
     applies the bad-data rule. Rows off the 30 s grid are refused (the file is not in the
@@ -240,23 +260,14 @@ def field_from_rows(mm, t, v, lane=None, source=None):
             first[a, b] = v[k]
         elif first[a, b] != v[k]:
             conflict[a, b] = True
+    # A cell reported once usable and once unusable keeps the usable report.
     grid[:] = first
-    # A cell with any unusable report stays unusable only if it has no usable one.
     grid[conflict] = np.nan
 
     absent = seen == 0
     whole_gap = np.all(absent, axis=0)
     unusable_cell = ~np.isfinite(grid)
-    dropouts = []
-    for s in range(stations.size):
-        run = 0
-        for b in range(n_bins + 1):
-            if b < n_bins and unusable_cell[s, b]:
-                run += 1
-                continue
-            if run >= DROPOUT_MIN_BINS:
-                dropouts.append((float(stations[s]), float(bins[b - run]), run))
-            run = 0
+    dropouts = _station_dropouts(unusable_cell, whole_gap)
     quality = {
         "rule": ("unusable: blank, negative or > %g mph speeds and absent bins; 0 mph kept; "
                  "no interpolation; station dropout = >= %d consecutive unusable bins"
@@ -276,13 +287,12 @@ def field_from_rows(mm, t, v, lane=None, source=None):
         "usable_cells": int(np.isfinite(grid).sum()),
         "unusable_cells": int(unusable_cell.sum()),
         "station_dropouts": len(dropouts),
-        "station_dropout_bins": int(sum(d[2] for d in dropouts)),
+        "station_dropout_bins": int(sum(n for _, _, n, _ in dropouts)),
         "station_dropouts_excluding_whole_gaps": int(sum(
-            1 for d in dropouts
-            if not np.all(whole_gap[int(round((d[1] - t0) / BIN_S)):
-                                    int(round((d[1] - t0) / BIN_S)) + d[2]]))),
-        "dropout_list": [{"station_mm": d[0], "from_bin_end_s": d[1], "bins": d[2]}
-                         for d in dropouts],
+            1 for _, _, _, in_gap in dropouts if not in_gap)),
+        "dropout_list": [{"station_mm": float(stations[si_]), "from_bin_end_s": float(bins[b0]),
+                          "bins": int(n), "whole_corridor_gap": bool(in_gap)}
+                         for si_, b0, n, in_gap in dropouts],
     }
     return SpeedField(stations, bins, grid, quality=quality, lane=lane, source=source)
 

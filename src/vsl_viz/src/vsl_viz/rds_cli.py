@@ -351,6 +351,8 @@ def run(argv=None):
 
 
 def main(argv=None):
+    if argv is None:  # roslaunch appends __name:=, __log:=; they are not ours
+        argv = [a for a in sys.argv[1:] if not (a.startswith("__") and ":=" in a)]
     try:
         return run(argv)
     except rds.RdsInputError as e:
