@@ -133,8 +133,9 @@ def probes_trajectory(field, args, progress):
     info = {"kind": "virtual westbound probes",
             "rule": "one every %g s from the first bin; each moves at the ideal estimate at "
                     "its point (where a point is unusable: mean of the usable ones of the 4, "
-                    "none: its last speed, or it waits at its start), 1 s steps, from MM %g to MM %g or the "
-                    "westernmost station" % (args.probe_every, args.from_mm, args.to_mm),
+                    "none: its last speed, or it waits at its start), 1 s steps, from MM %g "
+                    "to MM %g or the westernmost station"
+                    % (args.probe_every, args.from_mm, args.to_mm),
             "probes": int(starts.size), "finished": int(finished),
             "unfinished_at_end_of_file": int(starts.size - finished),
             "fallback_speed_s": float(fallback_s),
@@ -246,7 +247,8 @@ def run(argv=None):
                 "the bag's trajectory (%s to %s) does not overlap the RDS file (%s to %s); "
                 "for a drive on simulated time pass --bag-time-offset %.0f to start it at the "
                 "file's first bin" % (_utc(t[0]), _utc(t[-1]), _utc(field.t0_s),
-                                      _utc(field.t_end_s), args.bag_time_offset + field.t0_s - t[0]))
+                                      _utc(field.t_end_s),
+                                      args.bag_time_offset + field.t0_s - t[0]))
         ids = np.zeros(t.size, dtype=int)
         binfo["kind"] = "drive bag"
         binfo["time_offset_s"] = args.bag_time_offset
