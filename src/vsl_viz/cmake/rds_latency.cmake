@@ -14,7 +14,7 @@ if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
               ${CMAKE_CURRENT_SOURCE_DIR}/test/test_rds_${suite}.py
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(vsl_viz_rds_latency_${suite} PROPERTIES
-      ENVIRONMENT "PATH=/usr/sbin:/usr/bin:/sbin:/bin;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
+      ENVIRONMENT "PATH=/usr/sbin:/usr/bin:/sbin:/bin;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mplconfig"
       TIMEOUT 600)
   endforeach()
 endif()

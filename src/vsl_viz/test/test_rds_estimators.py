@@ -224,6 +224,9 @@ def test_loader_refuses_bad_input_with_a_reason(tmp_path):
     p.write_text("milemarker,time_unix_fix\n60,1000\n")
     with pytest.raises(rds.RdsInputError, match="missing column.*lane1_speed"):
         rds.load_rds(str(p))
+    p.write_text("time_unix_fix,lane1_speed\n1000,50\n")
+    with pytest.raises(rds.RdsInputError, match="missing column.*tdot_milemarker"):
+        rds.load_rds(str(p))
     p.write_text("")
     with pytest.raises(rds.RdsInputError, match="empty"):
         rds.load_rds(str(p))
@@ -236,3 +239,12 @@ def test_loader_refuses_bad_input_with_a_reason(tmp_path):
     one = write_csv(tmp_path, [[60, 1000, 50, 50], [60, 1030, 50, 50]])
     with pytest.raises(rds.RdsInputError, match="at least 2 stations"):
         rds.load_rds(one)
+
+
+def test_loader_falls_back_to_the_tdot_label_without_milemarker(tmp_path):
+    p = tmp_path / "tdot.csv"
+    p.write_text("tdot_milemarker,time_unix_fix,lane1_speed\n60.1,1000,50\n60.6,1000,52\n"
+                 "60.1,1030,54\n60.6,1030,56\n")
+    f = rds.load_rds(str(p), 1)
+    assert f.station_mm.tolist() == [60.1, 60.6]
+    assert f.speed_mph.tolist() == [[50.0, 54.0], [52.0, 56.0]]

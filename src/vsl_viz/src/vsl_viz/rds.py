@@ -181,13 +181,15 @@ def load_rds(path, lane=1):
         reader = csv.DictReader(fh)
         if reader.fieldnames is None:
             raise RdsInputError("%s: empty file (expected a CSV header)" % path)
-        missing = [c for c in ("milemarker", "time_unix_fix", col) if c not in reader.fieldnames]
+        # `milemarker` is the station to 0.01 mile; TDOT's rounded label only if it is absent
+        mm_col = "milemarker" if "milemarker" in reader.fieldnames else "tdot_milemarker"
+        missing = [c for c in (mm_col, "time_unix_fix", col) if c not in reader.fieldnames]
         if missing:
             raise RdsInputError("%s: missing column(s) %s; header is %s"
                                 % (path, ", ".join(missing), ",".join(reader.fieldnames)))
         rows = []
         for line_no, r in enumerate(reader, start=2):
-            mm = _parse_float(r["milemarker"], "milemarker", line_no, path)
+            mm = _parse_float(r[mm_col], mm_col, line_no, path)
             t = _parse_float(r["time_unix_fix"], "time_unix_fix", line_no, path)
             if not (math.isfinite(mm) and math.isfinite(t)):
                 raise RdsInputError("%s:%d: milemarker/time must be finite" % (path, line_no))
