@@ -59,6 +59,7 @@ visualization_msgs::Marker toMarker(const MarkerSpec& spec) {
     case MarkerShape::kCube: m.type = visualization_msgs::Marker::CUBE; break;
     case MarkerShape::kText: m.type = visualization_msgs::Marker::TEXT_VIEW_FACING; break;
     case MarkerShape::kLineStrip: m.type = visualization_msgs::Marker::LINE_STRIP; break;
+    case MarkerShape::kTriangleList: m.type = visualization_msgs::Marker::TRIANGLE_LIST; break;
   }
   m.action = visualization_msgs::Marker::ADD;
   m.pose.position.x = spec.position_m.x();

@@ -145,7 +145,7 @@ std::vector<MarkerSpec> DriveScene::trackMarkers() const {
     const std::string label = ego_speed_mps_ ? trackLabel(*ego_speed_mps_ + t.rel_speed_mps)
                                              : format("%+.1f m/s", t.rel_speed_mps);
     out.push_back(text("track_labels", t.index, config_.radar_frame, stamp_s,
-                       {t.long_dist_m + kTrackLength_m / 2, t.lat_dist_m, 2.2}, 1.2, colors::kLabel, label));
+                       {t.long_dist_m + kTrackLength_m / 2, t.lat_dist_m, 2.4}, 1.6, colors::kLabel, label));
   }
   return out;
 }
@@ -194,18 +194,27 @@ std::vector<MarkerSpec> DriveScene::gantryMarkers() const {
 std::vector<MarkerSpec> DriveScene::roadMarkers() const {
   std::vector<MarkerSpec> out;
   if (!pose_) return out;
-  auto points = road_.pointsNear(pose_->map_m, config_.road_radius_m);
+  const auto points = road_.pointsNear(pose_->map_m, config_.road_radius_m);
   if (points.size() < 2) return out;
+  // A flat ribbon of road_width_m along the line (a line strip is drawn facing the camera).
   MarkerSpec m;
   m.ns = "road";
   m.id = 0;
-  m.shape = MarkerShape::kLineStrip;
+  m.shape = MarkerShape::kTriangleList;
   m.frame_id = config_.map_frame;
   m.stamp_s = pose_->t_s;
-  m.scale_m = {config_.road_width_m, 0.0, 0.0};
+  m.scale_m = {1.0, 1.0, 1.0};
   m.color = colors::kRoad;
-  for (auto& p : points) p.z() = -0.05;  // just under the cars
-  m.points_m = std::move(points);
+  const double half_m = config_.road_width_m / 2;
+  const Eigen::Vector3d down(0.0, 0.0, -0.05);  // just under the cars
+  for (size_t i = 0; i + 1 < points.size(); ++i) {
+    const Eigen::Vector3d along = points[i + 1] - points[i];
+    if (along.head<2>().norm() < 1e-6) continue;
+    const Eigen::Vector3d left = Eigen::Vector3d(-along.y(), along.x(), 0.0).normalized() * half_m;
+    const Eigen::Vector3d a = points[i] + left + down, b = points[i] - left + down;
+    const Eigen::Vector3d c = points[i + 1] + left + down, d = points[i + 1] - left + down;
+    m.points_m.insert(m.points_m.end(), {a, b, c, c, b, d});
+  }
   out.push_back(std::move(m));
   return out;
 }

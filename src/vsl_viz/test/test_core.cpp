@@ -285,7 +285,12 @@ TEST_F(DriveSceneTest, FullSceneHasEveryPart) {
   EXPECT_EQ(countNs(ms, "panel"), 1);
   EXPECT_EQ(countNs(ms, "tracks"), 3);
   EXPECT_GE(countNs(ms, "gantries"), 3);  // no direction known yet: both carriageways
-  EXPECT_GE(findMarker(ms, "road", 0)->points_m.size(), 50u);
+  const MarkerSpec* road = findMarker(ms, "road", 0);
+  EXPECT_EQ(road->shape, MarkerShape::kTriangleList);
+  ASSERT_GE(road->points_m.size(), 300u);  // ~100 segments of 16 m within 800 m, 2 triangles each
+  EXPECT_EQ(road->points_m.size() % 6, 0u);
+  // The ribbon is road_width_m wide: the two edge points of a segment start are 16 m apart.
+  EXPECT_NEAR((road->points_m[0] - road->points_m[1]).norm(), 16.0, 1e-9);
 }
 
 int main(int argc, char** argv) {

@@ -33,7 +33,7 @@ constexpr Rgba kLeadBox{1.00f, 0.10f, 0.80f, 0.35f};
 constexpr Rgba kActiveGantry{0.90f, 0.10f, 0.10f, 1.0f};  // the gantry whose limit applies
 constexpr Rgba kOtherGantry{0.60f, 0.60f, 0.60f, 1.0f};
 constexpr Rgba kEgo{0.95f, 0.95f, 0.95f, 1.0f};
-constexpr Rgba kRoad{0.25f, 0.25f, 0.28f, 0.9f};
+constexpr Rgba kRoad{0.22f, 0.22f, 0.25f, 1.0f};
 constexpr Rgba kLabel{1.00f, 1.00f, 1.00f, 1.0f};
 }  // namespace colors
 
@@ -42,7 +42,7 @@ enum class ControlMode : uint8_t { kDisengaged = 0, kNormal = 1, kVsl = 2, kMidd
 std::string modeName(uint8_t mode);  // "Disengaged", "Normal", ... "mode 7" for unknown numbers
 Rgba modeColor(uint8_t mode);
 
-enum class MarkerShape { kCube, kText, kLineStrip };
+enum class MarkerShape { kCube, kText, kLineStrip, kTriangleList };
 
 struct MarkerSpec {
   std::string ns;
@@ -55,7 +55,7 @@ struct MarkerSpec {
   Eigen::Vector3d scale_m = Eigen::Vector3d::Ones();  // text: scale_m.z() is the letter height
   Rgba color;
   std::string text;
-  std::vector<Eigen::Vector3d> points_m;  // line strips
+  std::vector<Eigen::Vector3d> points_m;  // line strips, triangle lists (3 points a triangle)
 };
 
 // Inputs, copied from the messages by the ROS layer.
@@ -117,7 +117,7 @@ class DriveScene {
     // RAV4 body around base_link (rear axle centre, as ROS REP 105 cars do).
     double ego_length_m = 4.6, ego_width_m = 1.86, ego_height_m = 1.7;
     double ego_center_x_m = 1.33;  // 0.97 m rear overhang
-    Eigen::Vector3d panel_offset_m{-6.0, 0.0, 6.0};  // above and behind the car, in base_link
+    Eigen::Vector3d panel_offset_m{35.0, 15.0, 7.0};  // beside the road, ahead left of the car, in base_link
   };
 
   DriveScene(Config config, GantryTable gantries, MileMarkerLine road);
