@@ -64,7 +64,7 @@ if(NOT MW_SANITIZE)
   if(CATKIN_ENABLE_TESTING)
     find_package(rostest REQUIRED)
     get_filename_component(MW_REPO_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
-    add_rostest(test/drive_markers.test ARGS bag:=${MW_REPO_ROOT}/bags/viz_scene.bag)
+    add_rostest(test/drive_markers.test)  # plays bags/viz_scene.bag of this checkout
     # The post-drive report on the scripted bag (pytest, Debian's python with rosbag).
     add_test(NAME vsl_viz_report_pytest
       COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_report.py

@@ -49,10 +49,17 @@ std_msgs::ColorRGBA toColor(const Rgba& c) {
   return out;
 }
 
-visualization_msgs::Marker toMarker(const MarkerSpec& spec) {
+visualization_msgs::Marker toMarker(const MarkerSpec& spec, const std::string& map_frame) {
   visualization_msgs::Marker m;
   m.header.frame_id = spec.frame_id;
-  m.header.stamp = spec.stamp_s > 0.0 ? ros::Time(spec.stamp_s) : ros::Time(0);
+  if (spec.frame_id == map_frame) {
+    m.header.stamp = ros::Time(spec.stamp_s);
+  } else {
+    // Markers on the car: stamp 0 (the latest transform) and frame-locked, so that rviz draws
+    // them with the car as it moves instead of dropping them while tf for a stamp is in flight.
+    m.header.stamp = ros::Time(0);
+    m.frame_locked = true;
+  }
   m.ns = spec.ns;
   m.id = spec.id;
   switch (spec.shape) {
@@ -226,7 +233,7 @@ class DriveMarkersNodelet : public nodelet::Nodelet {
       visualization_msgs::Marker clear;
       clear.action = visualization_msgs::Marker::DELETEALL;
       array.markers.push_back(clear);
-      for (const auto& spec : scene_->markers()) array.markers.push_back(toMarker(spec));
+      for (const auto& spec : scene_->markers()) array.markers.push_back(toMarker(spec, scene_->config().map_frame));
     }
     publisher_.publish(array);
   }

@@ -107,6 +107,12 @@ class DriveMarkersFromBag(unittest.TestCase):
             for m in a.markers[1:]:
                 self.assertEqual(m.action, Marker.ADD)
                 self.assertEqual(m.header.frame_id, FRAMES[m.ns], m.ns)
+                # On the car: the latest transform, frame-locked; in the map: the fix's stamp.
+                if m.header.frame_id == "map":
+                    self.assertGreater(m.header.stamp.to_sec(), self.end_s - 60.5)
+                else:
+                    self.assertEqual(m.header.stamp.to_sec(), 0.0)
+                    self.assertTrue(m.frame_locked)
 
     def test_tracks_follow_a_radar_cycle(self):
         matched = lead_ok = labels_ok = 0
