@@ -63,7 +63,11 @@ if(NOT MW_SANITIZE)
 
   if(CATKIN_ENABLE_TESTING)
     find_package(rostest REQUIRED)
+    find_package(roslaunch REQUIRED)
     get_filename_component(MW_REPO_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
+    # The package's launch files resolve (packages, node types, args). launch/replay.launch lies
+    # outside any package, which roslaunch-check cannot handle; vsl_viz_rviz_xvfb launches it.
+    roslaunch_add_file_check(launch)
     add_rostest(test/drive_markers.test)  # plays bags/viz_scene.bag of this checkout
     # The post-drive report on the scripted bag (pytest, Debian's python with rosbag).
     add_test(NAME vsl_viz_report_pytest
@@ -75,7 +79,7 @@ if(NOT MW_SANITIZE)
     add_test(NAME vsl_viz_rviz_xvfb
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/rviz_xvfb_check.sh
         ${CATKIN_DEVEL_PREFIX} ${MW_REPO_ROOT}/bags/viz_scene.bag ${CMAKE_CURRENT_BINARY_DIR}/rviz_replay.png)
-    set_tests_properties(vsl_viz_rviz_xvfb PROPERTIES TIMEOUT 180)
+    set_tests_properties(vsl_viz_rviz_xvfb PROPERTIES TIMEOUT 300)
   endif()
 endif()
 

@@ -28,6 +28,7 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>python3-pytest</test_depend>
   <export>

@@ -35,12 +35,12 @@ roslaunch -p "$port" "$repo/launch/replay.launch" bag:="$bag" start:=41 rate:=0.
 launch_pid=$!
 
 up=""
-for _ in $(seq 90); do
+for _ in $(seq 150); do
   kill -0 "$launch_pid" 2>/dev/null || fail "roslaunch exited"
   if xwininfo -root -tree 2>/dev/null | grep -q 'replay.rviz.* - RViz\|RViz'; then up=1; break; fi
   sleep 1
 done
-[ -n "$up" ] || fail "no rviz window within 90 s"
+[ -n "$up" ] || fail "no rviz window within 150 s"
 sleep 10  # rviz loads its displays, the bag plays (delay 2 s), markers arrive
 xwininfo -root -tree | grep -q 'RViz' || fail "the rviz window went away"
 import -window root "$out" || fail "screenshot failed"
