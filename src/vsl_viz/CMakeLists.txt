@@ -80,6 +80,11 @@ if(NOT MW_SANITIZE)
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/rviz_xvfb_check.sh
         ${CATKIN_DEVEL_PREFIX} ${MW_REPO_ROOT}/bags/viz_scene.bag ${CMAKE_CURRENT_BINARY_DIR}/rviz_replay.png)
     set_tests_properties(vsl_viz_rviz_xvfb PROPERTIES TIMEOUT 300)
+    add_test(NAME vsl_viz_rviz_xvfb_live
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/rviz_xvfb_check.sh
+        ${CATKIN_DEVEL_PREFIX} ${MW_REPO_ROOT}/bags/viz_scene.bag ${CMAKE_CURRENT_BINARY_DIR}/rviz_live.png
+        ${CMAKE_CURRENT_SOURCE_DIR}/rviz/live.rviz)
+    set_tests_properties(vsl_viz_rviz_xvfb_live PROPERTIES TIMEOUT 300)
   endif()
 endif()
 

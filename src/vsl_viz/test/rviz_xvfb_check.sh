@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Starts rviz under Xvfb with the replay config (launch/replay.launch playing the scene bag),
-# takes a screenshot and fails unless the rviz window came up and shows the drive scene.
-# usage: rviz_xvfb_check.sh DEVEL_DIR BAG OUT_PNG
+# Starts rviz under Xvfb with an rviz config (default the replay config) from
+# launch/replay.launch playing the scene bag, takes a screenshot and fails unless the rviz
+# window came up and shows the drive scene.
+# usage: rviz_xvfb_check.sh DEVEL_DIR BAG OUT_PNG [RVIZ_CONFIG]
 set -euo pipefail
 devel=$1 bag=$2 out=$3
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+config="${4:-$here/../rviz/replay.rviz}"
 repo="$(cd "$here/../../.." && pwd)"
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH PYENV_VERSION=system
 set +u; source "$devel/setup.bash"; set -u
@@ -31,13 +33,13 @@ for _ in $(seq 100); do [ -s "$work/display" ] && break; sleep 0.1; done
 export DISPLAY=":$(tr -d '\n' < "$work/display")" LIBGL_ALWAYS_SOFTWARE=1
 
 # The cut-in near the end: the lead highlighted, the CBF panel, gantry 22 with its limit.
-roslaunch -p "$port" "$repo/launch/replay.launch" bag:="$bag" start:=41 rate:=0.5 loop:=true >"$work/launch.log" 2>&1 &
+roslaunch -p "$port" "$repo/launch/replay.launch" bag:="$bag" start:=41 rate:=0.5 loop:=true rviz_config:="$config" >"$work/launch.log" 2>&1 &
 launch_pid=$!
 
 up=""
 for _ in $(seq 150); do
   kill -0 "$launch_pid" 2>/dev/null || fail "roslaunch exited"
-  if xwininfo -root -tree 2>/dev/null | grep -q 'replay.rviz.* - RViz\|RViz'; then up=1; break; fi
+  if xwininfo -root -tree 2>/dev/null | grep -q 'RViz'; then up=1; break; fi
   sleep 1
 done
 [ -n "$up" ] || fail "no rviz window within 150 s"

@@ -92,6 +92,7 @@ def test_scene_bag_report(tmp_path):
     assert (w, h) == (1210, 528)
     assert os.path.getsize(out / "speed.png") > 30000  # lines and shading, not an empty frame
     assert png_size(out / "vpr_minus_vsl.png") == (770, 462)
+    assert png_size(out / "mode_shares.png") == (770, 352)
     # The progress line ends at 100 %.
     assert r.stderr.strip().splitlines()[-1] == "reading /middleway/state: 100.0% (1201/1201 messages)"
 

@@ -4,7 +4,8 @@ paper's headline figure) and plots of the speeds and of v_pr - v_vsl.
     rosrun vsl_viz report BAG --out DIR
 
 Needs /middleway/state (middleway_controller/MiddlewayState) in the bag; time is taken from the
-message stamps. Writes DIR/summary.txt, DIR/mode_shares.csv, DIR/speed.png, DIR/vpr_minus_vsl.png.
+message stamps. Writes DIR/summary.txt, DIR/mode_shares.csv, DIR/mode_shares.png, DIR/speed.png,
+DIR/vpr_minus_vsl.png.
 """
 import argparse
 import csv
@@ -199,6 +200,28 @@ def plot_vpr_minus_vsl(states, path, title):
     return diffs
 
 
+def plot_mode_shares(per_mode, engaged, path, title):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 3.2), dpi=110)
+    names = [mode_name(m) for m in ENGAGED_MODES]
+    shares = [100.0 * per_mode[m] / engaged if engaged else 0.0 for m in ENGAGED_MODES]
+    bars = ax.barh(names, shares, color=[MODE_COLORS[m] for m in ENGAGED_MODES])
+    for bar, share, m in zip(bars, shares, ENGAGED_MODES):
+        ax.text(bar.get_width() + 1.0, bar.get_y() + bar.get_height() / 2, f"{share:.1f} %  ({per_mode[m]:.0f} s)",
+                va="center", fontsize=9)
+    ax.set_xlim(0, 115)
+    ax.invert_yaxis()
+    ax.set_xlabel("share of engaged time [%]")
+    ax.set_title(f"{title}\nengaged {engaged:.0f} s", fontsize=10)
+    ax.grid(axis="x", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
 def write_report(bag_path, out_dir, max_gap_s=0.5, progress_stream=sys.stderr):
     states = read_states(bag_path, progress_stream=progress_stream)
     os.makedirs(out_dir, exist_ok=True)
@@ -219,13 +242,14 @@ def write_report(bag_path, out_dir, max_gap_s=0.5, progress_stream=sys.stderr):
         lines.append(f"  {mode_name(m):<10} {share:5.1f} %  ({per_mode[m]:.1f} s)")
     if gaps > 0:
         lines.append(f"gaps longer than {max_gap_s:g} s between controller cycles: {gaps:.1f} s, not counted")
+    plot_mode_shares(per_mode, engaged, os.path.join(out_dir, "mode_shares.png"), f"{name}: time in each mode")
     plot_speed(states, os.path.join(out_dir, "speed.png"), f"{name}: speeds and control mode")
     diffs = plot_vpr_minus_vsl(states, os.path.join(out_dir, "vpr_minus_vsl.png"),
                                f"{name}: prevailing speed minus posted limit")
     lines.append(f"v_pr - v_vsl: {len(diffs)} cycles" +
                  (f", mean {sum(diffs) / len(diffs):+.2f} m/s, min {min(diffs):+.2f}, max {max(diffs):+.2f}"
                   if diffs else " (no cycle with both valid)"))
-    lines.append(f"wrote {out_dir}/summary.txt, mode_shares.csv, speed.png, vpr_minus_vsl.png")
+    lines.append(f"wrote {out_dir}/summary.txt, mode_shares.csv, mode_shares.png, speed.png, vpr_minus_vsl.png")
     text = "\n".join(lines) + "\n"
     with open(os.path.join(out_dir, "summary.txt"), "w") as f:
         f.write(text)
