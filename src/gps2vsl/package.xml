@@ -11,9 +11,19 @@
   <exec_depend>message_runtime</exec_depend>
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>roscpp</depend>
   <depend>nodelet</depend>
   <depend>diagnostic_updater</depend>
+  <depend>libcurl</depend>
+  <depend>nlohmann-json-dev</depend>
+  <depend>geographiclib</depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>rosbag</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>
