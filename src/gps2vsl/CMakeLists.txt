@@ -7,7 +7,7 @@ option(MW_SANITIZE "build only the ROS-free core, its tests and fuzzers, with AS
 
 set(ros_components message_generation std_msgs sensor_msgs)
 if(NOT MW_SANITIZE)
-  list(APPEND ros_components roscpp nodelet diagnostic_updater diagnostic_msgs)
+  list(APPEND ros_components roscpp roslib nodelet pluginlib diagnostic_updater diagnostic_msgs rosbag)
 endif()
 find_package(catkin REQUIRED COMPONENTS ${ros_components})
 find_package(CURL REQUIRED)

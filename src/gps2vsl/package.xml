@@ -14,6 +14,8 @@
   <depend>diagnostic_msgs</depend>
   <depend>roscpp</depend>
   <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>roslib</depend>
   <depend>diagnostic_updater</depend>
   <depend>libcurl</depend>
   <depend>nlohmann-json-dev</depend>
@@ -22,7 +24,7 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
-  <test_depend>rosbag</test_depend>
+  <depend>rosbag</depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>

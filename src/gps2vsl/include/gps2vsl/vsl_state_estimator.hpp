@@ -7,6 +7,7 @@
 #include "gps2vsl/heading.hpp"
 #include "gps2vsl/vsl_feed.hpp"
 
+#include <limits>
 #include <string>
 
 namespace gps2vsl {
@@ -26,13 +27,13 @@ struct VslStateCore {
   bool in_corridor = false;
   Direction direction = Direction::Unknown;
   int gantry_id = -1;
-  double gantry_mile_marker;
-  double vehicle_mile_marker;
-  double distance_to_gantry_m;
-  double posted_limit_mph;
-  double posted_limit_mps;
+  double gantry_mile_marker = std::numeric_limits<double>::quiet_NaN();
+  double vehicle_mile_marker = std::numeric_limits<double>::quiet_NaN();
+  double distance_to_gantry_m = std::numeric_limits<double>::quiet_NaN();
+  double posted_limit_mph = std::numeric_limits<double>::quiet_NaN();
+  double posted_limit_mps = std::numeric_limits<double>::quiet_NaN();
   bool valid = false;
-  double age_s;
+  double age_s = std::numeric_limits<double>::quiet_NaN();
   std::string invalid_reason;
 };
 

@@ -1,0 +1,248 @@
+// ROS layer of gps2vsl: owns topics, parameters, time and diagnostics; all logic is in
+// gps2vsl_core. The feed is fetched by FeedClient's worker thread: callbacks here only raise
+// a request flag and take in finished results.
+#include "gps2vsl/feed_client.hpp"
+#include "gps2vsl/vsl_state_estimator.hpp"
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <gps2vsl/VslState.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/package.h>
+#include <ros/ros.h>
+#include <sensor_msgs/NavSatFix.h>
+#include <std_msgs/Bool.h>
+#include <std_msgs/Float64.h>
+#include <std_msgs/Int32.h>
+
+#include <memory>
+#include <mutex>
+
+namespace gps2vsl {
+
+class Gps2VslNodelet : public nodelet::Nodelet {
+ public:
+  ~Gps2VslNodelet() override { client_.reset(); }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    const std::string data = ros::package::getPath("gps2vsl") + "/data/";
+    EstimatorConfig cfg;
+    pnh.param("staleness_s", cfg.staleness_s, 15.0);
+    pnh.param("gps_timeout_s", cfg.gps_timeout_s, 2.0);
+    pnh.param("heading_min_distance_m", cfg.heading.min_distance_m, 15.0);
+    pnh.param("gantry_range_m", cfg.selector.range_m, 0.15 * kMetersPerMile);
+    pnh.param("gps_max_speed_mps", cfg.gps.max_speed_mps, 70.0);
+    pnh.param("gps_jump_slack_m", cfg.gps.jump_slack_m, 500.0);
+    double max_angle_deg;
+    pnh.param("direction_max_angle_deg", max_angle_deg, 60.0);
+    cfg.direction_max_angle_rad = max_angle_deg * kPi / 180.0;
+    std::string mm_file, gantry_file, polygon_file, layout;
+    pnh.param<std::string>("mm_locations_file", mm_file, data + "mm_locations.csv");
+    pnh.param<std::string>("gantries_file", gantry_file, data + "gantries.csv");
+    pnh.param<std::string>("polygon_file", polygon_file, data + "corridor_polygon.json");
+    pnh.param<std::string>("feed_layout", layout, "deployed");
+    int id_field, mph_field;
+    pnh.param("feed_id_field", id_field, 2);
+    pnh.param("feed_mph_field", mph_field, 9);
+    pnh.param("min_mph", rule_.min_mph, 30);
+    pnh.param("max_mph", rule_.max_mph, 70);
+    pnh.param("step_mph", rule_.step_mph, 5);
+    pnh.param("fetch_period_s", fetch_period_s_, 5.0);
+    double rate_hz;
+    pnh.param("publish_rate_hz", rate_hz, 10.0);
+    FeedClientConfig feed;
+    pnh.param<std::string>("feed_url", feed.url, "http://127.0.0.1:8765/vsl");
+    pnh.param("connect_timeout_s", feed.connect_timeout_s, 2.0);
+    pnh.param("total_timeout_s", feed.total_timeout_s, 3.0);
+    int max_body;
+    pnh.param("max_body_bytes", max_body, 1 << 20);
+    feed.max_body_bytes = static_cast<std::size_t>(std::max(1024, max_body));
+    pnh.param("verify_tls", feed.verify_tls, true);
+    pnh.param<std::string>("ca_file", feed.ca_file, "");
+    bool deployed_topics;
+    pnh.param("deployed_topics", deployed_topics, false);
+    if (id_field < 0 || mph_field < 0 || rate_hz <= 0 || fetch_period_s_ <= 0)
+      throw std::runtime_error("gps2vsl: feed_id_field/feed_mph_field must be >= 0, rates and periods > 0");
+    format_ = FeedFormat{parse_layout(layout), static_cast<std::size_t>(id_field), static_cast<std::size_t>(mph_field)};
+    try {
+      est_ = std::make_unique<VslStateEstimator>(MileMarkerLine::from_csv_file(mm_file), Geofence::from_json_file(polygon_file),
+                                                 GantryMap::from_csv_file(gantry_file), cfg);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("gps2vsl: cannot load the corridor data: %s", e.what());
+      throw;
+    }
+    client_ = std::make_unique<FeedClient>(feed);
+    if (!feed.verify_tls) NODELET_WARN("gps2vsl: TLS certificate verification is OFF (verify_tls false)");
+    NODELET_INFO("gps2vsl: %zu gantries, feed %s (%s layout), fetch every %.1f s, stale after %.1f s",
+                 est_->gantries().all().size(), feed.url.c_str(), layout.c_str(), fetch_period_s_, cfg.staleness_s);
+
+    state_pub_ = nh.advertise<gps2vsl::VslState>("vsl/state", 10);
+    if (deployed_topics) {
+      // The deployed system's names (documented mapping in README.md).
+      set_speed_pub_ = nh.advertise<std_msgs::Float64>("vsl/set_speed", 10);
+      gantry_pub_ = nh.advertise<std_msgs::Int32>("vsl/latest_gantry", 10);
+      in_i24_pub_ = nh.advertise<std_msgs::Bool>("vsl/in_i24", 10);
+    }
+    fix_sub_ = nh.subscribe("gps/fix", 50, &Gps2VslNodelet::onFix, this);
+
+    diag_.setHardwareID("gps2vsl");
+    diag_.add("GPS", this, &Gps2VslNodelet::diagGps);
+    diag_.add("VSL feed", this, &Gps2VslNodelet::diagFeed);
+    diag_.add("VSL state", this, &Gps2VslNodelet::diagState);
+    timer_ = nh.createTimer(ros::Duration(1.0 / rate_hz), &Gps2VslNodelet::onTimer, this);
+  }
+
+  void onFix(const sensor_msgs::NavSatFix::ConstPtr& msg) {
+    // A driver that leaves the stamp at 0 gets the time of receipt.
+    const double t_s = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
+    GpsFix fix{t_s, {msg->latitude, msg->longitude}, msg->status.status};
+    std::lock_guard<std::mutex> lock(mutex_);
+    const FixVerdict v = est_->on_fix(fix);
+    if (v != FixVerdict::Accepted && v != FixVerdict::Reanchored) {
+      NODELET_WARN_THROTTLE(10.0, "gps2vsl: fix rejected (%s); %lu rejected so far", to_string(v),
+                            static_cast<unsigned long>(est_->gps_counters().rejected()));
+      return;
+    }
+    if (v == FixVerdict::Reanchored) NODELET_WARN("gps2vsl: GPS jump confirmed; direction and gantry start over");
+    if (est_->gantry_changed()) {
+      client_->request();  // on entering a gantry's range: fetch now, not in up to 5 s
+      last_request_s_ = ros::Time::now().toSec();
+      const auto s = est_->state(t_s);
+      if (s.gantry_id >= 0)
+        NODELET_INFO("gps2vsl: gantry %d (MM %.2f, %s) at MM %.2f, %.0f m ahead", s.gantry_id, s.gantry_mile_marker,
+                     to_string(s.direction), s.vehicle_mile_marker, s.distance_to_gantry_m);
+      else
+        NODELET_INFO("gps2vsl: no gantry");
+    }
+    last_fix_stamp_ = msg->header.stamp;
+  }
+
+  void onTimer(const ros::TimerEvent&) {
+    const ros::Time now = ros::Time::now();
+    const double now_s = now.toSec();
+    std::lock_guard<std::mutex> lock(mutex_);
+    while (auto r = client_->poll()) {
+      FetchOutcome o{now_s, r->ok, r->error, {}};
+      if (r->ok) {
+        o.parse = parse_feed(r->body, format_, rule_);
+        o.ok = o.parse.ok;
+        if (!o.parse.ok) o.error = o.parse.error;
+        if (o.parse.rows_out_of_range + o.parse.rows_wrong_type > 0)
+          NODELET_WARN_THROTTLE(10.0, "gps2vsl: feed rows rejected: %zu out of range, %zu wrong type",
+                                o.parse.rows_out_of_range, o.parse.rows_wrong_type);
+      }
+      if (!o.ok) NODELET_WARN_THROTTLE(10.0, "gps2vsl: feed fetch failed: %s", o.error.c_str());
+      last_fetch_duration_s_ = r->duration_s;
+      est_->on_fetch(o);
+    }
+    if (now_s - last_request_s_ >= fetch_period_s_ || now_s < last_request_s_) {
+      client_->request();
+      last_request_s_ = now_s;
+    }
+    const VslStateCore s = est_->state(now_s);
+    gps2vsl::VslState m;
+    m.header.stamp = last_fix_stamp_.isZero() ? now : last_fix_stamp_;
+    m.header.frame_id = "gps";
+    m.in_corridor = s.in_corridor;
+    m.direction = static_cast<std::uint8_t>(s.direction);
+    m.gantry_id = s.gantry_id;
+    m.gantry_mile_marker = s.gantry_mile_marker;
+    m.vehicle_mile_marker = s.vehicle_mile_marker;
+    m.distance_to_gantry_m = s.distance_to_gantry_m;
+    m.posted_limit_mps = s.posted_limit_mps;
+    m.posted_limit_mph = s.posted_limit_mph;
+    m.valid = s.valid;
+    m.age_s = s.age_s;
+    m.invalid_reason = s.invalid_reason;
+    state_pub_.publish(m);
+    if (set_speed_pub_) {
+      std_msgs::Float64 v;
+      v.data = s.valid ? s.posted_limit_mps : 0.0;
+      set_speed_pub_.publish(v);
+      std_msgs::Int32 g;
+      g.data = s.gantry_id;
+      gantry_pub_.publish(g);
+      std_msgs::Bool b;
+      b.data = s.in_corridor;
+      in_i24_pub_.publish(b);
+    }
+    if (s.invalid_reason != last_reason_) {
+      if (!s.valid) NODELET_WARN_THROTTLE(5.0, "gps2vsl: VSL invalid: %s", s.invalid_reason.c_str());
+      else NODELET_INFO_THROTTLE(5.0, "gps2vsl: VSL valid: gantry %d, %.0f mph", s.gantry_id, s.posted_limit_mph);
+      last_reason_ = s.invalid_reason;
+    }
+    last_state_ = s;
+    diag_.update();
+  }
+
+  // Diagnostics run inside diag_.update(), under mutex_ already held by onTimer.
+  void diagGps(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    const auto& c = est_->gps_counters();
+    const bool lost = last_state_.invalid_reason.rfind("no GPS fix", 0) == 0;
+    st.summary(lost ? diagnostic_msgs::DiagnosticStatus::ERROR : diagnostic_msgs::DiagnosticStatus::OK,
+               lost ? last_state_.invalid_reason : "fixes arriving");
+    st.add("accepted", c.accepted);
+    st.add("rejected no fix", c.no_fix);
+    st.add("rejected not finite", c.not_finite);
+    st.add("rejected out of range", c.out_of_range);
+    st.add("rejected jump", c.jump);
+    st.add("jumps confirmed (re-anchored)", c.reanchored);
+    st.add("heading valid", est_->heading_valid());
+    st.add("heading deg", est_->heading_rad() * 180.0 / kPi);
+  }
+
+  void diagFeed(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    const auto& lim = est_->limits();
+    const auto& c = lim.counters();
+    if (!lim.has_fetched())
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no response yet");
+    else if (!lim.last_error().empty())
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "last fetch failed: " + lim.last_error());
+    else
+      st.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
+    st.add("fetches", c.fetches);
+    st.add("fetch errors", c.fetch_errors);
+    st.add("rows rejected out of range", c.rows_out_of_range);
+    st.add("rows rejected wrong type", c.rows_wrong_type);
+    st.add("requests merged while busy", client_->requests_merged());
+    st.add("last fetch duration s", last_fetch_duration_s_);
+    st.add("staleness limit s", lim.staleness_s());
+  }
+
+  void diagState(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    const auto& s = last_state_;
+    if (s.valid)
+      st.summary(diagnostic_msgs::DiagnosticStatus::OK, "valid");
+    else if (!s.in_corridor || s.gantry_id < 0)
+      st.summary(diagnostic_msgs::DiagnosticStatus::OK, s.invalid_reason);  // nothing to know: fine
+    else
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, s.invalid_reason);
+    st.add("in corridor", s.in_corridor);
+    st.add("direction", to_string(s.direction));
+    st.add("gantry", s.gantry_id);
+    st.add("vehicle mile marker", s.vehicle_mile_marker);
+    st.add("posted mph", s.posted_limit_mph);
+    st.add("age s", s.age_s);
+  }
+
+  std::mutex mutex_;
+  std::unique_ptr<VslStateEstimator> est_;
+  std::unique_ptr<FeedClient> client_;
+  FeedFormat format_;
+  LimitRule rule_;
+  double fetch_period_s_ = 5.0, last_request_s_ = -1e300, last_fetch_duration_s_ = 0.0;
+  ros::Time last_fix_stamp_;
+  VslStateCore last_state_;
+  std::string last_reason_;
+  ros::Publisher state_pub_, set_speed_pub_, gantry_pub_, in_i24_pub_;
+  ros::Subscriber fix_sub_;
+  ros::Timer timer_;
+  diagnostic_updater::Updater diag_;
+};
+
+}  // namespace gps2vsl
+
+PLUGINLIB_EXPORT_CLASS(gps2vsl::Gps2VslNodelet, nodelet::Nodelet)
