@@ -35,7 +35,7 @@ int on_progress(void* user, curl_off_t, curl_off_t, curl_off_t, curl_off_t) {
   return (t->abort_flag != nullptr && t->abort_flag->load()) ? 1 : 0;  // nonzero aborts
 }
 
-std::string describe(CURLcode rc, const char* detail) {
+std::string describe(CURLcode rc) {
   std::string what;
   switch (rc) {
     case CURLE_OPERATION_TIMEDOUT: what = "timeout"; break;
@@ -48,7 +48,6 @@ std::string describe(CURLcode rc, const char* detail) {
     case CURLE_ABORTED_BY_CALLBACK: what = "aborted"; break;
     default: what = curl_easy_strerror(rc); break;
   }
-  if (detail != nullptr && detail[0] != '\0') what += std::string(" (") + detail + ")";
   return what;
 }
 
@@ -88,7 +87,8 @@ FetchResult FeedClient::fetch_once(const FeedClientConfig& cfg, const std::atomi
   if (t.over_cap) {
     r.error = "body over " + std::to_string(cfg.max_body_bytes) + " bytes";
   } else if (rc != CURLE_OK) {
-    r.error = describe(rc, errbuf);
+    r.error = describe(rc);
+    r.detail = errbuf[0] != '\0' ? errbuf : curl_easy_strerror(rc);
   } else if (r.http_status != 200) {
     r.error = "HTTP " + std::to_string(r.http_status);
   } else {

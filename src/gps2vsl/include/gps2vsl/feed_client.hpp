@@ -26,7 +26,8 @@ struct FetchResult {
   bool ok = false;         // HTTP 200 and the whole body within the cap
   long http_status = 0;    // 0 when no HTTP response
   std::string body;
-  std::string error;       // e.g. "timeout", "connection refused", "HTTP 500", "body over 1048576 bytes"
+  std::string error;       // short: "timeout", "connection refused", "HTTP 500", "body over 1048576 bytes"
+  std::string detail;      // curl's own message, for logs
   double duration_s = 0;   // wall time the transfer took (for diagnostics only)
 };
 

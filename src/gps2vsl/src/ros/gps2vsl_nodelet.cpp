@@ -126,6 +126,7 @@ class Gps2VslNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     while (auto r = client_->poll()) {
       FetchOutcome o{now_s, r->ok, r->error, {}};
+      if (!r->ok) last_fetch_detail_ = r->detail.empty() ? r->error : r->detail;
       if (r->ok) {
         o.parse = parse_feed(r->body, format_, rule_);
         o.ok = o.parse.ok;
@@ -134,7 +135,9 @@ class Gps2VslNodelet : public nodelet::Nodelet {
           NODELET_WARN_THROTTLE(10.0, "gps2vsl: feed rows rejected: %zu out of range, %zu wrong type",
                                 o.parse.rows_out_of_range, o.parse.rows_wrong_type);
       }
-      if (!o.ok) NODELET_WARN_THROTTLE(10.0, "gps2vsl: feed fetch failed: %s", o.error.c_str());
+      if (!o.ok)
+        NODELET_WARN_THROTTLE(10.0, "gps2vsl: feed fetch failed: %s (%s)", o.error.c_str(),
+                              r->ok ? "body" : last_fetch_detail_.c_str());
       last_fetch_duration_s_ = r->duration_s;
       est_->on_fetch(o);
     }
@@ -209,6 +212,7 @@ class Gps2VslNodelet : public nodelet::Nodelet {
     st.add("rows rejected wrong type", c.rows_wrong_type);
     st.add("requests merged while busy", client_->requests_merged());
     st.add("last fetch duration s", last_fetch_duration_s_);
+    st.add("last transport error", last_fetch_detail_);
     st.add("staleness limit s", lim.staleness_s());
   }
 
@@ -236,7 +240,7 @@ class Gps2VslNodelet : public nodelet::Nodelet {
   double fetch_period_s_ = 5.0, last_request_s_ = -1e300, last_fetch_duration_s_ = 0.0;
   ros::Time last_fix_stamp_;
   VslStateCore last_state_;
-  std::string last_reason_;
+  std::string last_reason_, last_fetch_detail_;
   ros::Publisher state_pub_, set_speed_pub_, gantry_pub_, in_i24_pub_;
   ros::Subscriber fix_sub_;
   ros::Timer timer_;
