@@ -65,3 +65,12 @@ if(CATKIN_ENABLE_TESTING)
     endforeach()
   endif()
 endif()
+
+# Benchmarks: built, never run by ctest.
+find_package(benchmark QUIET)
+if(benchmark_FOUND AND NOT MW_SANITIZE)
+  add_executable(gps2vsl_bench_core bench/bench_core.cpp)
+  target_link_libraries(gps2vsl_bench_core gps2vsl_core benchmark::benchmark)
+  target_compile_definitions(gps2vsl_bench_core PRIVATE GPS2VSL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  set_target_properties(gps2vsl_bench_core PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/gps2vsl)
+endif()

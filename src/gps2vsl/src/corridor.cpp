@@ -106,7 +106,7 @@ MileMarkerLine MileMarkerLine::from_csv_file(const std::string& path) {
 MileMarkerLine::Projection MileMarkerLine::project(const LatLon& p) const {
   double x, y, z;
   plane_.Forward(p.lat_deg, p.lon_deg, 0.0, x, y, z);
-  // Brute force over ~2800 segments: a few microseconds, and no index to get wrong.
+  // Brute force over ~2800 segments (see bench/bench_core.cpp for its cost): no index to get wrong.
   double best_d2 = std::numeric_limits<double>::infinity();
   std::size_t best_i = 0;
   double best_w = 0.0;
