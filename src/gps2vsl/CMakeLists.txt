@@ -74,3 +74,8 @@ if(benchmark_FOUND AND NOT MW_SANITIZE)
   target_compile_definitions(gps2vsl_bench_core PRIVATE GPS2VSL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   set_target_properties(gps2vsl_bench_core PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/gps2vsl)
 endif()
+
+if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
+  add_test(NAME gps2vsl_pytest_feed_server
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_feed_server.py)
+endif()

@@ -1,0 +1,112 @@
+"""pytest: the feed server's schedule semantics, layouts, control endpoint and CLI errors."""
+import json
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+SERVER = Path(__file__).resolve().parent.parent / "scripts" / "vsl_feed_server"
+
+
+@pytest.fixture
+def schedule(tmp_path):
+    p = tmp_path / "schedule.csv"
+    p.write_text("time_s,gantry_id,mph\n0,41,55\n0,42,60\n1.5,41,45\n1.5,43,70\n")
+    return p
+
+
+def start(args):
+    proc = subprocess.Popen([sys.executable, str(SERVER), *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    line = proc.stdout.readline()
+    assert "serving http://127.0.0.1:" in line, line + proc.stderr.read()
+    base = line.split("serving ")[1].strip().rsplit("/", 1)[0]
+    return proc, base
+
+
+def get(url):
+    with urllib.request.urlopen(url, timeout=5) as r:
+        return r.status, r.read()
+
+
+@pytest.fixture
+def deployed(schedule):
+    proc, base = start(["--schedule", str(schedule), "--layout", "deployed", "--port", "0"])
+    yield base
+    proc.kill()
+    proc.wait()
+
+
+def test_deployed_layout_follows_the_schedule_in_wall_time(deployed):
+    status, body = get(deployed + "/vsl")
+    assert status == 200
+    rows = json.loads(body)
+    assert {r[2]: r[9] for r in rows} == {41: 55, 42: 60}  # 43 has no row yet
+    assert all(len(r) == 10 for r in rows)
+    time.sleep(1.7)
+    rows = json.loads(get(deployed + "/vsl")[1])
+    assert {r[2]: r[9] for r in rows} == {41: 45, 42: 60, 43: 70}
+
+
+def test_project_layout(schedule):
+    proc, base = start(["--schedule", str(schedule), "--layout", "project", "--port", "0"])
+    try:
+        body = json.loads(get(base + "/")[1])
+        assert body == {"41": {"mph": 55, "posted_at": 0.0}, "42": {"mph": 60, "posted_at": 0.0}}
+    finally:
+        proc.kill()
+        proc.wait()
+
+
+def test_faults_on_request(deployed):
+    def fault(q):
+        return json.loads(get(deployed + "/control?fault=" + q)[1])
+
+    assert fault("http500")["fault"] == "http500"
+    with pytest.raises(urllib.error.HTTPError) as e:
+        get(deployed + "/vsl")
+    assert e.value.code == 500
+    fault("garbage")
+    with pytest.raises(json.JSONDecodeError):
+        json.loads(get(deployed + "/vsl")[1].decode(errors="replace"))
+    fault("out_of_range")
+    assert {r[9] for r in json.loads(get(deployed + "/vsl")[1])} == {99}
+    fault("delay&seconds=0.5")
+    t0 = time.monotonic()
+    get(deployed + "/vsl")
+    assert time.monotonic() - t0 >= 0.5
+    fault("truncated")
+    with pytest.raises(Exception):  # http.client.IncompleteRead
+        get(deployed + "/vsl")
+    fault("hang")
+    with pytest.raises(Exception):  # timeout
+        urllib.request.urlopen(deployed + "/vsl", timeout=0.5).read()
+    state = fault("none")
+    assert state["fault"] == "none" and state["requests"] >= 6
+    with pytest.raises(urllib.error.HTTPError) as e:
+        get(deployed + "/control?fault=bogus")
+    assert e.value.code == 400
+
+
+def test_initial_fault_flag(schedule):
+    proc, base = start(["--schedule", str(schedule), "--layout", "deployed", "--port", "0", "--fault", "http500"])
+    try:
+        with pytest.raises(urllib.error.HTTPError):
+            get(base + "/vsl")
+    finally:
+        proc.kill()
+        proc.wait()
+
+
+@pytest.mark.parametrize("text", ["time,gantry,mph\n0,41,55\n", "time_s,gantry_id,mph\n0,41,fast\n", "time_s,gantry_id,mph\n"])
+def test_bad_schedule_is_refused_with_a_message(tmp_path, text):
+    p = tmp_path / "bad.csv"
+    p.write_text(text)
+    r = subprocess.run([sys.executable, str(SERVER), "--schedule", str(p), "--layout", "deployed", "--port", "0"],
+                       capture_output=True, text=True, timeout=10)
+    assert r.returncode != 0
+    assert "vsl_feed_server:" in r.stderr and str(p) in r.stderr
