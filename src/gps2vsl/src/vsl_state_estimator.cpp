@@ -44,7 +44,10 @@ FixVerdict VslStateEstimator::on_fix(const GpsFix& fix) {
     }
   } else {
     vehicle_mm_ = kNaN;
-    heading_.update(fix.position);  // keep the heading current for re-entry
+    // The direction is only meaningful against the corridor's road: forget it, so that a car
+    // that turned around outside does not re-enter with the old one.
+    direction_ = Direction::Unknown;
+    heading_.update(fix.position);
   }
   gantry_changed_ = selector_.update(in_corridor_, direction_, vehicle_mm_) || gantry_changed_;
   return v;

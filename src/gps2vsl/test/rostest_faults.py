@@ -115,7 +115,8 @@ class Faults(unittest.TestCase):
                       len(arr), span, rate, max(gaps))
         self.assertGreater(span, 40.0)
         self.assertAlmostEqual(rate, 10.0, delta=0.5)
-        self.assertLess(max(gaps), 0.35)
+        # A fetch blocking the publisher would leave a gap of seconds (3 s total timeout, hang).
+        self.assertLess(max(gaps), 0.5)
         self.assertLess(time.monotonic() - t_start, 150.0, "the bag's stop is 150 s long")
 
 

@@ -261,3 +261,22 @@ TEST(Estimator, LimitValidThenStaleWithReason) {
   EXPECT_FALSE(s.valid);
   EXPECT_EQ(s.invalid_reason.rfind("no GPS fix for", 0), 0u) << s.invalid_reason;
 }
+
+TEST(Selector, ReenteringAfterTurningOutsideUsesTheNewDirection) {
+  auto est = make();
+  const auto line = real_line();
+  // Eastbound out of the corridor's east end (MM 70.54) to MM 70.9, turn there, come back in.
+  const auto east_out = track(line, 70.2, 70.9, 30.0);
+  const auto west_in = track(line, 70.9, 70.2, 30.0, 1.0, east_out.back().t_s + 20.0);
+  drive(est, east_out);
+  EXPECT_FALSE(est.state(east_out.back().t_s).in_corridor);
+  EXPECT_EQ(est.state(east_out.back().t_s).direction, Direction::Unknown);
+  std::vector<int> seen;
+  for (const auto& f : west_in) {
+    est.on_fix(f);
+    const auto s = est.state(f.t_s);
+    if (s.in_corridor && s.direction != Direction::Unknown) EXPECT_EQ(s.direction, Direction::West);
+    if (s.gantry_id != -1 && (seen.empty() || seen.back() != s.gantry_id)) seen.push_back(s.gantry_id);
+  }
+  EXPECT_EQ(seen, std::vector<int>({73}));  // westbound MM 70.33; never eastbound 33 (MM 69.57 is beyond)
+}

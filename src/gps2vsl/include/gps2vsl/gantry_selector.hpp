@@ -11,7 +11,8 @@ struct GantrySelectorConfig {
 };
 
 // The rule (deployed behaviour, written down):
-//  1. Outside the corridor polygon nothing is selected, and the held gantry is dropped.
+//  1. Outside the corridor polygon nothing is selected, and the held gantry is dropped (the
+//     estimator also forgets the direction there).
 //  2. With the direction of travel unknown, the held gantry (if any) is kept; none is picked.
 //  3. The candidate is the nearest gantry of the direction of travel that is downstream of the
 //     car (0 <= distance ahead along the mile-marker line) and within range_m (0.15 mile).
