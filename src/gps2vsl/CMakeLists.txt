@@ -49,7 +49,8 @@ install(DIRECTORY data launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION} OP
 
 if(CATKIN_ENABLE_TESTING)
   set(gps2vsl_test_defs GPS2VSL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-      GPS2VSL_FEED_SERVER="${CMAKE_CURRENT_SOURCE_DIR}/scripts/vsl_feed_server")
+      GPS2VSL_FEED_SERVER="${CMAKE_CURRENT_SOURCE_DIR}/scripts/vsl_feed_server"
+      GPS2VSL_TEST_TLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/tls")
   foreach(t corridor heading selector gps_input vsl_feed feed_client)
     catkin_add_gtest(gps2vsl_test_${t} test/test_${t}.cpp)
     target_link_libraries(gps2vsl_test_${t} gps2vsl_core gtest_main)

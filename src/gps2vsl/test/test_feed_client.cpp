@@ -21,7 +21,7 @@ namespace {
 // Runs scripts/vsl_feed_server on a free loopback port for the lifetime of the object.
 class FeedServer {
  public:
-  explicit FeedServer(const std::string& layout) {
+  explicit FeedServer(const std::string& layout, bool tls = false) {
     schedule_ = "/tmp/gps2vsl_test_schedule_" + std::to_string(::getpid()) + ".csv";
     std::ofstream(schedule_) << "time_s,gantry_id,mph\n0,41,55\n0,42,60\n0,1,70\n";
     int fds[2];
@@ -30,8 +30,13 @@ class FeedServer {
     if (pid_ == 0) {
       ::dup2(fds[1], 1);
       ::close(fds[0]);
-      ::execl("/usr/bin/python3", "python3", GPS2VSL_FEED_SERVER, "--schedule", schedule_.c_str(), "--layout",
-              layout.c_str(), "--port", "0", static_cast<char*>(nullptr));
+      if (tls)
+        ::execl("/usr/bin/python3", "python3", GPS2VSL_FEED_SERVER, "--schedule", schedule_.c_str(), "--layout",
+                layout.c_str(), "--port", "0", "--tls-cert", GPS2VSL_TEST_TLS_DIR "/localhost.crt", "--tls-key",
+                GPS2VSL_TEST_TLS_DIR "/localhost.key", static_cast<char*>(nullptr));
+      else
+        ::execl("/usr/bin/python3", "python3", GPS2VSL_FEED_SERVER, "--schedule", schedule_.c_str(), "--layout",
+                layout.c_str(), "--port", "0", static_cast<char*>(nullptr));
       ::_exit(127);
     }
     ::close(fds[1]);
@@ -39,7 +44,8 @@ class FeedServer {
     char line[512] = {0};
     if (std::fgets(line, sizeof line, out) == nullptr) throw std::runtime_error("feed server did not start");
     const std::string s(line);
-    const auto at = s.find("http://127.0.0.1:");
+    auto at = s.find("http://127.0.0.1:");
+    if (at == std::string::npos) at = s.find("https://127.0.0.1:");
     if (at == std::string::npos) throw std::runtime_error("unexpected server line: " + s);
     base_ = s.substr(at, s.find("/vsl", at) - at);
     out_ = out;
@@ -53,6 +59,7 @@ class FeedServer {
   std::string url() const { return base_ + "/vsl"; }
   void fault(const std::string& query) {
     FeedClientConfig c;
+    c.ca_file = GPS2VSL_TEST_TLS_DIR "/localhost.crt";
     c.url = base_ + "/control?fault=" + query;
     const auto r = FeedClient::fetch_once(c);
     if (!r.ok) throw std::runtime_error("control failed: " + r.error);
@@ -193,4 +200,24 @@ TEST(FeedClient, RejectsNonHttpUrlsAndVerifiesTlsByDefault) {
   c.url.replace(0, 4, "https");
   const auto r = FeedClient::fetch_once(c);
   EXPECT_FALSE(r.ok);
+}
+
+TEST(FeedClient, HttpsVerifiesTheCertificate) {
+  FeedServer server("deployed", /*tls=*/true);
+  ASSERT_EQ(server.url().rfind("https://", 0), 0u) << server.url();
+  auto c = config(server.url());
+  // Verification on (the default) and a self-signed certificate not in the system's store.
+  auto r = FeedClient::fetch_once(c);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error, "TLS certificate rejected") << r.detail;
+  // Trusting that certificate explicitly: fetched.
+  c.ca_file = GPS2VSL_TEST_TLS_DIR "/localhost.crt";
+  r = FeedClient::fetch_once(c);
+  EXPECT_TRUE(r.ok) << r.error << ": " << r.detail;
+  EXPECT_EQ(parse_feed(r.body, {}, {}).postings.at(41).mph, 55);
+  // Verification off (a test bench only): fetched without the CA.
+  auto off = config(server.url());
+  off.verify_tls = false;
+  r = FeedClient::fetch_once(off);
+  EXPECT_TRUE(r.ok) << r.error;
 }
