@@ -129,6 +129,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(can_to_ros_log_sources_test can_to_ros_core gtest_main)
   catkin_add_gtest(can_to_ros_assembler_test test/vehicle_state_assembler_test.cpp)
   target_link_libraries(can_to_ros_assembler_test can_to_ros_core gtest_main)
+  target_compile_definitions(can_to_ros_assembler_test PRIVATE CAN_TO_ROS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
   # Differential test: random frames through the generated C++ and through cantools.
   add_executable(can_to_ros_codec_probe test/codec_probe.cpp)

@@ -75,6 +75,9 @@ bool parseUInt(std::string_view s, uint64_t max, uint64_t* out) {
   return true;
 }
 
+// Seconds since the epoch up to the year 5000: anything beyond is a mangled field, not a time.
+constexpr double kMaxStamp_s = 1e11;
+
 LineParse bad(std::string* why, const char* reason) {
   if (why) *why = reason;
   return LineParse::kBad;
@@ -90,7 +93,7 @@ LineParse parseCandumpLine(std::string_view line, Frame* f, std::string* why) {
   const size_t close = line.find(')');
   if (close == std::string_view::npos) return bad(why, "unterminated (timestamp)");
   Frame out;
-  if (!parseDouble(line.substr(1, close - 1), &out.stamp_s) || out.stamp_s < 0)
+  if (!parseDouble(line.substr(1, close - 1), &out.stamp_s) || out.stamp_s < 0 || out.stamp_s > kMaxStamp_s)
     return bad(why, "bad timestamp");
   std::string_view rest = trim(line.substr(close + 1));
   const size_t sp = rest.find_first_of(" \t");
@@ -155,7 +158,8 @@ LineParse parseCsvLine(std::string_view line, Frame* f, std::string* why) {
   if (fields[0] == "Time") return LineParse::kSkip;  // the header row
   if (n != 5) return bad(why, "wrong column count (expected 5)");
   Frame out;
-  if (!parseDouble(fields[0], &out.stamp_s) || out.stamp_s < 0) return bad(why, "bad Time");
+  if (!parseDouble(fields[0], &out.stamp_s) || out.stamp_s < 0 || out.stamp_s > kMaxStamp_s)
+    return bad(why, "bad Time");
   uint64_t bus = 0, id = 0, len = 0;
   if (!parseUInt(fields[1], 255, &bus)) return bad(why, "bad Bus");
   if (!parseUInt(fields[2], 0x1FFFFFFF, &id)) return bad(why, "bad MessageID (not a decimal integer)");
