@@ -8,7 +8,7 @@ option(MW_SANITIZE "Build only the ROS-free core, its gtests and fuzzers under A
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
 if(NOT MW_SANITIZE)
   find_package(catkin REQUIRED COMPONENTS message_generation std_msgs roscpp nodelet rosbag
-               diagnostic_updater rosgraph_msgs)
+               diagnostic_updater rosgraph_msgs geometry_msgs pluginlib)
 endif()
 
 add_message_files(FILES
@@ -87,13 +87,19 @@ add_library(can_to_ros_core
   src/core/replay_pacer.cpp
   src/core/vehicle_state_assembler.cpp
   src/core/frame_json.cpp
-  src/core/codec_registry.cpp)
+  src/core/codec_registry.cpp
+  src/core/frame_source_factory.cpp)
 target_include_directories(can_to_ros_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${CAN_TO_ROS_GEN_INCLUDE})
 target_compile_options(can_to_ros_core PRIVATE -Wall -Wextra)
 set_target_properties(can_to_ros_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(Threads REQUIRED)
 target_link_libraries(can_to_ros_core PUBLIC Threads::Threads)
+
+# can_decode: log -> JSON lines (ROS-free; rosrun can_to_ros can_decode)
+add_executable(can_decode src/tools/can_decode.cpp)
+target_link_libraries(can_decode can_to_ros_core)
+set_target_properties(can_decode PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Codecs generated only for the tests: the edge-case DBC (Intel, 64-bit, float, multiplexed)
 # and, when setup fetched them, the public opendbc TSS2 DBCs (differential test).
@@ -149,7 +155,7 @@ endif()
 if(MW_SANITIZE)
   include(cmake/fuzzers.cmake OPTIONAL)
 else()
-  include(cmake/ros_layer.cmake OPTIONAL)
+  include(cmake/ros_layer.cmake)
   include(cmake/benchmark.cmake OPTIONAL)
 endif()
 

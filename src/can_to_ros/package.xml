@@ -16,6 +16,9 @@
   <depend>rosbag</depend>
   <depend>diagnostic_updater</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>pluginlib</depend>
+  <build_depend>nlohmann-json-dev</build_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <export>

@@ -1,4 +1,6 @@
 // can_decode's JSON line per frame, with nlohmann-json for correct escaping and numbers.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -6,6 +8,20 @@
 #include "can_to_ros/codec_registry.h"
 
 namespace can_to_ros {
+namespace {
+
+// Decimal places that represent every value of a scaled signal exactly (0.01 -> 2), so the
+// JSON shows 72.4 and not 72.40000000000001. At most 12; more means print as computed.
+int decimalsOf(double scale, double offset) {
+  for (int d = 0; d <= 12; ++d) {
+    const double p = std::pow(10.0, d);
+    auto exact = [p](double x) { return std::fabs(x * p - std::round(x * p)) < 1e-6 * std::max(1.0, std::fabs(x * p)) * 1e-3; };
+    if (exact(scale) && exact(offset)) return d;
+  }
+  return -1;
+}
+
+}  // namespace
 
 codec::DecodeStatus frameToJson(const CompiledDbc& dbc, const Frame& frame, std::string* json) {
   nlohmann::ordered_json j;
@@ -29,7 +45,13 @@ codec::DecodeStatus frameToJson(const CompiledDbc& dbc, const Frame& frame, std:
           if (!s.is_signed && s.length == 64 && s.offset >= 0) out = static_cast<uint64_t>(values[i].ivalue);
           else out = values[i].ivalue;
         } else {
-          out = values[i].value;
+          const int d = decimalsOf(s.scale, s.offset);
+          if (d >= 0) {
+            const double p = std::pow(10.0, d);
+            out = std::round(values[i].value * p) / p;
+          } else {
+            out = values[i].value;
+          }
         }
       }
     }
