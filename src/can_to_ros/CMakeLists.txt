@@ -156,7 +156,7 @@ if(MW_SANITIZE)
   include(cmake/fuzzers.cmake OPTIONAL)
 else()
   include(cmake/ros_layer.cmake)
-  include(cmake/benchmark.cmake OPTIONAL)
+  include(cmake/benchmark.cmake)
 endif()
 
 # SocketCAN source/sink and the ACC_CONTROL sender keep their targets in their own file.
