@@ -38,7 +38,8 @@ def main():
     ap.add_argument("--log", default=os.path.join(PKG, "data", "sample_drive.candump"))
     ap.add_argument("--dbc", default=os.path.join(PKG, "dbc", "rav4_tss2.dbc"))
     ap.add_argument("--bench", default=None, help="path of can_to_ros_decode_benchmark")
-    ap.add_argument("--cantools-seconds", type=float, default=5.0)
+    ap.add_argument("--cantools-seconds", type=float, default=2.0)
+    ap.add_argument("--rounds", type=int, default=3)
     a = ap.parse_args()
     bench = a.bench
     if bench is None:
@@ -54,33 +55,43 @@ def main():
     radar = sum(1 for fid, _ in frames if 0x180 <= fid < 0x1A0)
     print(f"frames: {len(frames)} from {os.path.basename(a.log)} ({100.0 * radar / len(frames):.0f} % radar)")
 
-    # cantools: decode every frame (unknown ids and wrong lengths skipped, as the C++ does)
-    decoded = 0
-    t0 = time.perf_counter()
-    passes = 0
-    while True:
-        for fid, data in frames:
-            m = known.get(fid)
-            if m is None or len(data) != m.length:
-                continue
-            m.decode(data, decode_choices=False, scaling=True)
-            decoded += 1
-        passes += 1
-        if time.perf_counter() - t0 >= a.cantools_seconds:
-            break
-    dt = time.perf_counter() - t0
-    cantools_fps = passes * len(frames) / dt
-    print(f"cantools {cantools.__version__}: {cantools_fps:,.0f} frames/s ({passes} passes, {dt:.1f} s)")
+    def cantools_fps(seconds):
+        # decode every frame (unknown ids and wrong lengths skipped, as the C++ does)
+        t0 = time.perf_counter()
+        passes = 0
+        while True:
+            for fid, data in frames:
+                m = known.get(fid)
+                if m is None or len(data) != m.length:
+                    continue
+                m.decode(data, decode_choices=False, scaling=True)
+            passes += 1
+            if time.perf_counter() - t0 >= seconds:
+                break
+        return passes * len(frames) / (time.perf_counter() - t0)
 
-    out = subprocess.run([bench, "--log", a.log, "--benchmark_format=json", "--benchmark_min_time=1"],
-                         capture_output=True, text=True, check=True)
-    res = json.loads(out.stdout)
+    def cpp_fps():
+        out = subprocess.run([bench, "--log", a.log, "--benchmark_format=json", "--benchmark_min_time=0.5"],
+                             capture_output=True, text=True, check=True)
+        return {b["name"]: b["items_per_second"] for b in json.loads(out.stdout)["benchmarks"]}
+
+    # Alternate the two, several rounds, and keep each side's best: on a shared machine the best
+    # of a few runs is the least disturbed measurement of each.
+    best_py, best_cpp = 0.0, {}
+    for r in range(a.rounds):
+        py = cantools_fps(a.cantools_seconds)
+        cpp = cpp_fps()
+        best_py = max(best_py, py)
+        for k, v in cpp.items():
+            best_cpp[k] = max(best_cpp.get(k, 0.0), v)
+        print(f"round {r + 1}: cantools {py:,.0f} frames/s, C++ typed dispatch {cpp['BM_TypedDispatch']:,.0f} "
+              f"frames/s ({cpp['BM_TypedDispatch'] / py:,.0f} x)")
+    print(f"best of {a.rounds}: cantools {cantools.__version__}: {best_py:,.0f} frames/s")
     ok = True
-    for b in res["benchmarks"]:
-        fps = b["items_per_second"]
-        ratio = fps / cantools_fps
-        print(f"C++ {b['name']:<18} {fps:,.0f} frames/s  = {ratio:,.0f} x cantools")
-        if b["name"] == "BM_TypedDispatch" and ratio < 200:
+    for name, fps in best_cpp.items():
+        ratio = fps / best_py
+        print(f"C++ {name:<18} {fps:,.0f} frames/s  = {ratio:,.0f} x cantools")
+        if name == "BM_TypedDispatch" and ratio < 200:
             ok = False
     print("target >= 200x (typed dispatch):", "met" if ok else "NOT met")
     return 0 if ok else 1

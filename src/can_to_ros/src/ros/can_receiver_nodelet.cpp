@@ -122,8 +122,13 @@ class CanReceiverNodelet : public nodelet::Nodelet {
       }
       if (is_log_) {
         const double now_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-        const double delay_s = pacer.delayFor(f.stamp_s, now_s);
-        if (delay_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
+        double delay_s = pacer.delayFor(f.stamp_s, now_s);
+        while (delay_s > 0 && running_ && ros::ok()) {  // in slices, so shutdown is never held up by a gap
+          const double slice_s = delay_s < 0.1 ? delay_s : 0.1;
+          std::this_thread::sleep_for(std::chrono::duration<double>(slice_s));
+          delay_s -= slice_s;
+        }
+        if (!running_) break;
       }
       handle(f);
     }
