@@ -147,6 +147,11 @@ if(CATKIN_ENABLE_TESTING)
     list(APPEND diff_dbcs --dbc "opendbc_tss2_adas=${MW_DBC_CACHE}/toyota_tss2_adas.dbc"
                           --dbc "opendbc_nodsu_pt=${MW_DBC_CACHE}/toyota_nodsu_pt_generated.dbc")
   endif()
+  if(CAN_TO_ROS_HAVE_PUBLIC)
+    # The committed project DBCs are exactly what compose_project_dbc.py makes from the public ones.
+    add_test(NAME can_to_ros_project_dbc_provenance_test
+      COMMAND sh -c "d=$(mktemp -d) && '${MW_PYTHON}' '${CMAKE_CURRENT_SOURCE_DIR}/tools/compose_project_dbc.py' --cache '${MW_DBC_CACHE}' --out \"$d\" && diff -u '${CMAKE_CURRENT_SOURCE_DIR}/dbc/rav4_tss2.dbc' \"$d/rav4_tss2.dbc\" && diff -u '${CMAKE_CURRENT_SOURCE_DIR}/dbc/rav4_tss2_strym_scales.dbc' \"$d/rav4_tss2_strym_scales.dbc\"; r=$?; rm -rf \"$d\"; exit $r")
+  endif()
   add_test(NAME can_to_ros_differential_test
     COMMAND "${MW_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test/differential_test.py"
             --probe $<TARGET_FILE:can_to_ros_codec_probe> --frames 120000 ${diff_dbcs})

@@ -23,6 +23,7 @@ install(DIRECTORY launch dbc data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/replay_sample.test)
+  add_rostest(test/topic_source.test)
   add_test(NAME can_to_ros_tools_test
            COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/test/test_tools.py
                    -p no:cacheprovider)
