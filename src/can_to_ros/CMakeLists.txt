@@ -108,12 +108,16 @@ can_to_ros_generate_codec("${CMAKE_CURRENT_SOURCE_DIR}/test/data/codec_edge_case
 set(CAN_TO_ROS_TEST_CODECS ${EDGE_SRC})
 set(CAN_TO_ROS_PUBLIC_DBCS "")
 if(MW_DBC_CACHE AND EXISTS "${MW_DBC_CACHE}/toyota_tss2_adas.dbc"
-   AND EXISTS "${MW_DBC_CACHE}/toyota_nodsu_pt_generated.dbc")
+   AND EXISTS "${MW_DBC_CACHE}/toyota_nodsu_pt_generated.dbc" AND EXISTS "${MW_DBC_CACHE}/toyota_rav4_2019.dbc")
   can_to_ros_generate_codec("${MW_DBC_CACHE}/toyota_tss2_adas.dbc" opendbc_tss2_adas
                             opendbc_tss2_adas ADAS_SRC)
   can_to_ros_generate_codec("${MW_DBC_CACHE}/toyota_nodsu_pt_generated.dbc" opendbc_nodsu_pt
                             opendbc_nodsu_pt NODSU_SRC NON_STRICT)
   list(APPEND CAN_TO_ROS_TEST_CODECS ${ADAS_SRC} ${NODSU_SRC})
+  # strym's RAV4 DBC (the deployment's), which has a real multiplexed message (TRACK_B_1)
+  can_to_ros_generate_codec("${MW_DBC_CACHE}/toyota_rav4_2019.dbc" strym_rav4_2019
+                            strym_rav4_2019 STRYM_SRC NON_STRICT)
+  list(APPEND CAN_TO_ROS_TEST_CODECS ${STRYM_SRC})
   set(CAN_TO_ROS_PUBLIC_DBCS "${MW_DBC_CACHE}/toyota_tss2_adas.dbc"
                              "${MW_DBC_CACHE}/toyota_nodsu_pt_generated.dbc")
   set(CAN_TO_ROS_HAVE_PUBLIC 1)
@@ -145,7 +149,8 @@ if(CATKIN_ENABLE_TESTING)
       --dbc "edge_dbc=${CMAKE_CURRENT_SOURCE_DIR}/test/data/codec_edge_cases.dbc")
   if(CAN_TO_ROS_HAVE_PUBLIC)
     list(APPEND diff_dbcs --dbc "opendbc_tss2_adas=${MW_DBC_CACHE}/toyota_tss2_adas.dbc"
-                          --dbc "opendbc_nodsu_pt=${MW_DBC_CACHE}/toyota_nodsu_pt_generated.dbc")
+                          --dbc "opendbc_nodsu_pt=${MW_DBC_CACHE}/toyota_nodsu_pt_generated.dbc"
+                          --dbc "strym_rav4_2019=${MW_DBC_CACHE}/toyota_rav4_2019.dbc")
   endif()
   if(CAN_TO_ROS_HAVE_PUBLIC)
     # The committed project DBCs are exactly what compose_project_dbc.py makes from the public ones.

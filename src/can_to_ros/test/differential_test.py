@@ -204,18 +204,22 @@ def main():
             if len(toks) - 1 != len(m.signals):
                 fail(f"{ns}.{m.name}: C++ gave {len(toks) - 1} values for {len(m.signals)} signals")
                 continue
+            # By name, as cantools reports them: a multiplexed message may define the same name in
+            # several branches (strym's TRACK_B_1), of which only the selected one is present.
+            cpp = {}
             for sig, tok in zip(m.signals, toks[1:]):
                 got = parse_value(tok, sig)
-                if sig.name not in want:
-                    if got is not None:
-                        fail(f"{ns}.{m.name}.{sig.name} {data.hex()}: C++ decoded a signal cantools says is absent")
-                    continue
-                if got is None:
-                    fail(f"{ns}.{m.name}.{sig.name} {data.hex()}: C++ says absent, cantools {want[sig.name]}")
-                    continue
+                if got is not None:
+                    if sig.name in cpp:
+                        fail(f"{ns}.{m.name}.{sig.name} {data.hex()}: two present signals of that name")
+                    cpp[sig.name] = (sig, got)
+            if set(cpp) != set(want):
+                fail(f"{ns}.{m.name} {data.hex()}: C++ signals {sorted(cpp)} cantools {sorted(want)}")
+                continue
+            for name, (sig, got) in cpp.items():
                 signals_compared += 1
-                if not close(sig, got, want[sig.name]):
-                    fail(f"{ns}.{m.name}.{sig.name} {data.hex()}: C++ {got} cantools {want[sig.name]}")
+                if not close(sig, got, want[name]):
+                    fail(f"{ns}.{m.name}.{name} {data.hex()}: C++ {got} cantools {want[name]}")
 
     # Round trips: C++ encode, cantools decode (and the C++ decode of the same bytes).
     per_msg_rt = max(1, a.round_trips // len(all_msgs) + 1)
@@ -260,7 +264,7 @@ def main():
             if cs and data[-1] != toyota_checksum(m.frame_id, data):
                 fail(f"{ns}.{m.name}: encoded checksum wrong {data.hex()}")
             got = m.decode(data, decode_choices=False, scaling=True)
-            cpp = dict(zip([s.name for s in m.signals], toks[3:]))
+            cpp = {s.name: t for s, t in zip(m.signals, toks[3:]) if t != "-"}
             for sig in m.signals:
                 if sig.name not in vals or (sig.name == "CHECKSUM" and cs):
                     continue

@@ -6,6 +6,7 @@
 #if CAN_TO_ROS_HAVE_PUBLIC
 #include "can_to_ros/dbc/opendbc_nodsu_pt.h"
 #include "can_to_ros/dbc/opendbc_tss2_adas.h"
+#include "can_to_ros/dbc/strym_rav4_2019.h"
 #endif
 
 namespace can_to_ros {
@@ -18,6 +19,7 @@ const std::vector<TestCodec>& testCodecs() {
       CAN_TO_ROS_TEST_CODEC(dbc), CAN_TO_ROS_TEST_CODEC(dbc_strym_scales), CAN_TO_ROS_TEST_CODEC(edge_dbc),
 #if CAN_TO_ROS_HAVE_PUBLIC
       CAN_TO_ROS_TEST_CODEC(opendbc_tss2_adas), CAN_TO_ROS_TEST_CODEC(opendbc_nodsu_pt),
+      CAN_TO_ROS_TEST_CODEC(strym_rav4_2019),
 #endif
   };
   return all;
