@@ -14,6 +14,7 @@
 #include <chrono>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -62,13 +63,13 @@ class CanReceiverNodelet : public nodelet::Nodelet {
     is_log_ = sp.source == "candump" || sp.source == "csv";
     if (is_log_ && sp.file.empty()) {
       NODELET_FATAL("can_to_ros: source '%s' needs the ~file parameter", sp.source.c_str());
-      return;
+      throw std::runtime_error("can_to_ros: no ~file");  // the loader then unloads the nodelet
     }
     std::string error;
     source_ = makeFrameSource(sp, &error);
     if (!source_) {
       NODELET_FATAL("can_to_ros: %s", error.c_str());
-      return;
+      throw std::runtime_error("can_to_ros: " + error);
     }
     pub_state_ = nh.advertise<VehicleState>("car/state", 20);
     pub_cruise_ = nh.advertise<CruiseState>("car/cruise", 20);
