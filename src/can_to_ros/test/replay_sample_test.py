@@ -10,6 +10,7 @@ import unittest
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
+from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64
 from can_to_ros.msg import CanFrame, CruiseState, LeadVehicle, RadarTracks, VehicleState
 
@@ -19,11 +20,11 @@ T0 = 1700000000.0
 class ReplaySample(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
-        self.msgs = {k: [] for k in ("state", "cruise", "lead", "tracks", "rx", "diag", "vel_x")}
+        self.msgs = {k: [] for k in ("state", "cruise", "lead", "tracks", "rx", "diag", "vel_x", "clock")}
         subs = [("/car/state", VehicleState, "state"), ("/car/cruise", CruiseState, "cruise"),
                 ("/car/lead", LeadVehicle, "lead"), ("/car/radar/tracks", RadarTracks, "tracks"),
                 ("/car/can/rx", CanFrame, "rx"), ("/diagnostics", DiagnosticArray, "diag"),
-                ("/car/state/vel_x", Float64, "vel_x")]
+                ("/car/state/vel_x", Float64, "vel_x"), ("/clock", Clock, "clock")]
         self.subs = [rospy.Subscriber(t, ty, self.store(k), queue_size=10000) for t, ty, k in subs]
 
     def store(self, key):
@@ -96,6 +97,14 @@ class ReplaySample(unittest.TestCase):
         # raw frames: every frame of the log, bad ones included, stamped from the log
         self.assertGreater(len(rx), 50000)
         self.assertTrue(any(f.id == 0x7E8 for f in rx))
+        # /clock from the log stamps, every 5 ms of log time, never backwards
+        with self.lock:
+            clock = [c.clock.to_sec() for c in self.msgs["clock"]]
+        gaps = [b - a for a, b in zip(clock, clock[1:])]
+        self.assertGreaterEqual(min(gaps), 0.005 - 1e-6)  # never more often than clock_period
+        self.assertLess(max(gaps), 0.05)                  # and dense: the log has frames every few ms
+        self.assertGreater(len(clock), 3000)
+        self.assertTrue(T0 <= clock[0] < T0 + 0.1 and clock[-1] > T0 + 59.9)
         # the deployment's name for the speed
         self.assertGreater(len(vel_x), 2500)
         # diagnostics count the bad frames of the sample

@@ -3,6 +3,7 @@
 //   ~file           log file for candump / csv
 //   ~rate           replay rate: 1 real time, N times faster, 0 as fast as possible   [1.0]
 //   ~publish_clock  publish /clock from the log stamps (run consumers with use_sim_time)  [false]
+//   ~clock_period   log seconds between /clock messages                  [0.005]
 //   ~frame_topic    CanFrame topic of source "topic"                    [/sim/can/frames]
 //   ~interface      SocketCAN interface(s) of source "socketcan"         [can0]
 //   ~powertrain_bus, ~radar_bus  buses to read (-1 any)                 [0, 1]
@@ -52,6 +53,7 @@ class CanReceiverNodelet : public nodelet::Nodelet {
     pnh.param<std::string>("interface", sp.interface, "can0");
     pnh.param("rate", rate_, 1.0);
     pnh.param("publish_clock", publish_clock_, false);
+    pnh.param("clock_period", clock_period_s_, 0.005);
     pnh.param<std::string>("frame_id", frame_id_, "base_link");
     pnh.param<std::string>("radar_frame_id", radar_frame_id_, "radar");
     pnh.param("legacy_topics", legacy_, false);
@@ -76,7 +78,7 @@ class CanReceiverNodelet : public nodelet::Nodelet {
     pub_lead_ = nh.advertise<LeadVehicle>("car/lead", 20);
     pub_tracks_ = nh.advertise<RadarTracks>("car/radar/tracks", 20);
     pub_rx_ = nh.advertise<CanFrame>("car/can/rx", 2000);
-    if (publish_clock_) pub_clock_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    if (publish_clock_) pub_clock_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 1000);
     if (legacy_) {
       pub_vel_x_ = nh.advertise<std_msgs::Float64>("car/state/vel_x", 20);
       pub_sport_ = nh.advertise<std_msgs::Bool>("car/state/sport_mode", 5);
@@ -141,10 +143,13 @@ class CanReceiverNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> lock(mutex_);
       publish = assembler_.onFrame(f);
     }
-    if (publish_clock_) {
+    // /clock at most every clock_period_s of log time (like rosbag play's --hz), and whenever time
+    // goes backwards
+    if (publish_clock_ && (f.stamp_s >= last_clock_s_ + clock_period_s_ || f.stamp_s < last_clock_s_)) {
       rosgraph_msgs::Clock c;
       c.clock = toRosTime(f.stamp_s);
       pub_clock_.publish(c);
+      last_clock_s_ = f.stamp_s;
     }
     pub_rx_.publish(toMsg(f));
     namespace t = dbc::topics;
@@ -218,7 +223,7 @@ class CanReceiverNodelet : public nodelet::Nodelet {
   std::thread reader_;
   std::atomic<bool> running_{false};
   bool ended_ = false, is_log_ = false, publish_clock_ = false, legacy_ = false;
-  double rate_ = 1.0, start_delay_s_ = 0.0;
+  double rate_ = 1.0, start_delay_s_ = 0.0, clock_period_s_ = 0.005, last_clock_s_ = -1e300;
   std::string frame_id_, radar_frame_id_;
   ros::Publisher pub_state_, pub_cruise_, pub_lead_, pub_tracks_, pub_rx_, pub_clock_;
   ros::Publisher pub_vel_x_, pub_sport_, pub_eco_, pub_set_speed_, pub_track_a_[kRadarTracks];
