@@ -177,3 +177,23 @@ TEST(GeneratedCodec, TopicMapComesFromTheYaml) {
   EXPECT_EQ(dbc::topics::feeds(dbc::PcmCruise::kId), dbc::topics::kVehicleState | dbc::topics::kCruise);
   EXPECT_EQ(dbc::topics::publishedOn(0x7FF), 0u);
 }
+
+#include "can_to_ros/encode.h"
+
+TEST(EncodeFrame, AccControlReadyToSend) {
+  dbc::AccControl a;
+  a.accel_cmd = 0.5;
+  Frame f;
+  ASSERT_TRUE(encodeFrame(a, 12.5, 0, &f));
+  EXPECT_EQ(f.id, 0x343u);
+  EXPECT_EQ(f.dlc, 8);
+  EXPECT_FALSE(f.is_extended);
+  EXPECT_DOUBLE_EQ(f.stamp_s, 12.5);
+  EXPECT_EQ(f.data[0], 0x01);  // 500 = 0x01F4
+  EXPECT_EQ(f.data[1], 0xF4);
+  EXPECT_EQ(f.data[7], codec::toyotaChecksum(0x343, f.data.data(), 8));
+  int visits = 0;
+  EXPECT_EQ(dbc::dispatch(f.id, f.is_extended, f.data.data(), f.dlc, [&](const auto&) { ++visits; }),
+            DecodeStatus::kOk);
+  EXPECT_EQ(visits, 1);
+}
