@@ -94,11 +94,28 @@ TEST(CsvLine, SpreadsheetMangledAndGarbage) {
   EXPECT_EQ(parseCsvLine("1.0,0,180,00000000001c4800", &f, &why), LineParse::kBad);      // 4 columns
   EXPECT_EQ(parseCsvLine("1.0,0,180,00000000001c4800,8,9", &f, &why), LineParse::kBad);  // 6 columns
   EXPECT_NE(why.find("column"), std::string::npos);
+  EXPECT_EQ(parseCsvLine("1.0,0,180,00000000001c4800,8,9,1,2,3,4,5,6,7,8,9,0,1,2,3,4,5,6,7,8,9,0,1,2,3,4,5,6,7",
+                         &f, &why), LineParse::kBad);
   EXPECT_EQ(parseCsvLine("1.0,0,-180,00,1", &f, &why), LineParse::kBad);
   EXPECT_EQ(parseCsvLine("1.0,0,180,zz,1", &f, &why), LineParse::kBad);
   EXPECT_EQ(parseCsvLine("nan,0,180,00,1", &f, &why), LineParse::kBad);
   EXPECT_EQ(parseCsvLine("1.0,300,180,00,1", &f, &why), LineParse::kBad);  // bus > 255
   EXPECT_EQ(parseCsvLine("1.0,0,180,00,99", &f, &why), LineParse::kBad);   // length > 64
+}
+
+TEST(CsvLine, HeaderSetsColumnOrderAndHexIds) {
+  CsvColumns cols;
+  Frame f;
+  std::string why;
+  ASSERT_EQ(parseCsvLine("Bus,MessageID,Message,MessageLength,Time,DateTime", &f, &why, &cols), LineParse::kSkip);
+  EXPECT_EQ(cols.time, 4);
+  EXPECT_EQ(cols.count, 6);
+  ASSERT_EQ(parseCsvLine("1,0x180,0x074000fce0f9c100,8,12.5,2020-10-14T18:00:00", &f, &why, &cols), LineParse::kFrame);
+  EXPECT_EQ(f.id, 0x180u);
+  EXPECT_EQ(f.bus, 1);
+  EXPECT_DOUBLE_EQ(f.stamp_s, 12.5);
+  EXPECT_EQ(parseCsvLine("1,0x180,0x074000fce0f9c100,8,12.5", &f, &why, &cols), LineParse::kBad);  // 5 of 6
+  EXPECT_EQ(parseCsvLine("Time,Bus,Message,MessageLength", &f, &why, &cols), LineParse::kBad);  // no MessageID
 }
 
 TEST(LogFrameSource, CountsBadLinesAndKeepsReading) {

@@ -25,10 +25,20 @@ enum class LineParse {
 // direction token. The bus is the interface's trailing number (can1 -> 1).
 LineParse parseCandumpLine(std::string_view line, Frame* frame, std::string* why);
 
-// One libpanda/strym CSV row: Time (s), Bus, MessageID (decimal), Message (hex, 2 digits per
-// byte), MessageLength (bytes). The hex must have exactly 2 * MessageLength digits: a field a
-// spreadsheet has turned into a number (leading zeros lost, `5.90E+90`) is a bad line.
-LineParse parseCsvLine(std::string_view line, Frame* frame, std::string* why);
+// Where the CSV's columns are: libpanda's order by default; a header row names them (any order,
+// extra columns allowed, as pandas-based tools write them).
+struct CsvColumns {
+  int time = 0, bus = 1, id = 2, message = 3, length = 4;
+  int count = 5;  // columns a row must have
+};
+
+// One libpanda/strym CSV row: Time (s), Bus, MessageID (decimal, or hex with 0x), Message (hex, 2
+// digits per byte, optional 0x), MessageLength (bytes). The hex must have exactly 2 * MessageLength
+// digits: a field a spreadsheet has turned into a number (leading zeros lost, `5.90E+90`) is a bad
+// line. A header row (a first field that is a column name) gives kSkip and, with `columns`, sets
+// them; a header lacking one of the five names is kBad.
+LineParse parseCsvLine(std::string_view line, Frame* frame, std::string* why,
+                       CsvColumns* columns = nullptr);
 
 enum class LogFormat { kCandump, kCsv };
 // "candump" / "csv"; false for anything else.
@@ -64,6 +74,7 @@ class LogFrameSource : public FrameSource {
   LogFormat format_;
   std::string name_;
   LogCounters counters_;
+  CsvColumns columns_;
   std::string line_;
 };
 

@@ -143,28 +143,52 @@ LineParse parseCandumpLine(std::string_view line, Frame* f, std::string* why) {
   return LineParse::kFrame;
 }
 
-LineParse parseCsvLine(std::string_view line, Frame* f, std::string* why) {
+LineParse parseCsvLine(std::string_view line, Frame* f, std::string* why, CsvColumns* columns) {
   line = trim(line);
   if (line.empty()) return bad(why, "empty line");
-  std::string_view fields[6];
+  constexpr size_t kMaxColumns = 32;
+  std::string_view fields[kMaxColumns];
   size_t n = 0, start = 0;
   for (size_t i = 0; i <= line.size(); ++i) {
     if (i == line.size() || line[i] == ',') {
-      if (n == 6) return bad(why, "wrong column count (expected 5)");
+      if (n == kMaxColumns) return bad(why, "wrong column count (more than 32)");
       fields[n++] = trim(line.substr(start, i - start));
       start = i + 1;
     }
   }
-  if (fields[0] == "Time") return LineParse::kSkip;  // the header row
-  if (n != 5) return bad(why, "wrong column count (expected 5)");
+  static const char* const kNames[] = {"Time", "Bus", "MessageID", "Message", "MessageLength"};
+  bool header = false;
+  for (const char* name : kNames) header |= fields[0] == name;
+  if (header) {
+    CsvColumns c;
+    int* slots[] = {&c.time, &c.bus, &c.id, &c.message, &c.length};
+    for (int k = 0; k < 5; ++k) {
+      *slots[k] = -1;
+      for (size_t i = 0; i < n; ++i)
+        if (fields[i] == kNames[k]) *slots[k] = static_cast<int>(i);
+      if (*slots[k] < 0) return bad(why, "CSV header without one of Time, Bus, MessageID, Message, MessageLength");
+    }
+    c.count = static_cast<int>(n);
+    if (columns) *columns = c;
+    return LineParse::kSkip;
+  }
+  const CsvColumns c = columns ? *columns : CsvColumns{};
+  if (static_cast<int>(n) != c.count) return bad(why, "wrong column count");
   Frame out;
-  if (!parseDouble(fields[0], &out.stamp_s) || out.stamp_s < 0 || out.stamp_s > kMaxStamp_s)
+  if (!parseDouble(fields[c.time], &out.stamp_s) || out.stamp_s < 0 || out.stamp_s > kMaxStamp_s)
     return bad(why, "bad Time");
   uint64_t bus = 0, id = 0, len = 0;
-  if (!parseUInt(fields[1], 255, &bus)) return bad(why, "bad Bus");
-  if (!parseUInt(fields[2], 0x1FFFFFFF, &id)) return bad(why, "bad MessageID (not a decimal integer)");
-  if (!parseUInt(fields[4], 64, &len)) return bad(why, "bad MessageLength");
-  std::string_view hex = fields[3];
+  if (!parseUInt(fields[c.bus], 255, &bus)) return bad(why, "bad Bus");
+  std::string_view id_field = fields[c.id];
+  if (id_field.size() > 2 && id_field[0] == '0' && (id_field[1] == 'x' || id_field[1] == 'X')) {
+    uint32_t hex_id = 0;
+    if (!parseHexU32(id_field.substr(2), &hex_id) || hex_id > 0x1FFFFFFF) return bad(why, "bad MessageID");
+    id = hex_id;
+  } else if (!parseUInt(id_field, 0x1FFFFFFF, &id)) {
+    return bad(why, "bad MessageID (not a decimal integer)");
+  }
+  if (!parseUInt(fields[c.length], 64, &len)) return bad(why, "bad MessageLength");
+  std::string_view hex = fields[c.message];
   if (hex.size() >= 2 && hex[0] == '0' && (hex[1] == 'x' || hex[1] == 'X')) hex.remove_prefix(2);
   if (hex.size() != 2 * len)
     return bad(why, "Message has not 2 hex digits per byte of MessageLength (spreadsheet-mangled?)");
@@ -214,7 +238,7 @@ ReadStatus LogFrameSource::read(Frame* frame, double /*timeout_s*/) {
   std::string why;
   while (std::getline(*in_, line_)) {
     ++counters_.lines;
-    const LineParse r = format_ == LogFormat::kCsv ? parseCsvLine(line_, frame, &why)
+    const LineParse r = format_ == LogFormat::kCsv ? parseCsvLine(line_, frame, &why, &columns_)
                                                    : parseCandumpLine(line_, frame, &why);
     if (r == LineParse::kFrame) {
       ++counters_.frames;
