@@ -152,6 +152,11 @@ if(CATKIN_ENABLE_TESTING)
                           --dbc "opendbc_nodsu_pt=${MW_DBC_CACHE}/toyota_nodsu_pt_generated.dbc"
                           --dbc "strym_rav4_2019=${MW_DBC_CACHE}/toyota_rav4_2019.dbc")
   endif()
+  if(NOT CAN_TO_ROS_HAVE_PUBLIC)
+    # The differential test must cover opendbc's TSS2 DBCs: without them the suite fails, loudly.
+    add_test(NAME can_to_ros_public_dbcs_present
+      COMMAND sh -c "echo 'public DBCs missing in MW_DBC_CACHE=${MW_DBC_CACHE}: run scripts/setup.sh (fetch_public_dbcs.py)' >&2; exit 1")
+  endif()
   if(CAN_TO_ROS_HAVE_PUBLIC)
     # The committed project DBCs are exactly what compose_project_dbc.py makes from the public ones.
     add_test(NAME can_to_ros_project_dbc_provenance_test
