@@ -31,7 +31,7 @@
 #include "can_to_ros/log_sources.h"
 #include "can_to_ros/queue_source.h"
 #include "can_to_ros/replay_pacer.h"
-#include "conversions.h"
+#include "can_to_ros/ros_conversions.h"
 
 namespace can_to_ros {
 

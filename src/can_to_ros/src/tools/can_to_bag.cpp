@@ -8,7 +8,7 @@
 
 #include <rosbag/bag.h>
 
-#include "../ros/conversions.h"
+#include "can_to_ros/ros_conversions.h"
 #include "can_to_ros/log_sources.h"
 
 using namespace can_to_ros;

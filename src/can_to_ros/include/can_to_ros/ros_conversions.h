@@ -1,4 +1,5 @@
-// Plain structs of the core -> can_to_ros messages. Stamps come from the frames.
+// Plain structs of the core <-> can_to_ros messages (ROS layer only; needs roscpp and the
+// generated messages). Stamps come from the frames.
 #pragma once
 
 #include <ros/time.h>
