@@ -5,7 +5,8 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$MW_ROOT"
 bash scripts/setup.sh
-source "$MW_DEVEL_DIR/setup.bash"
+# catkin's setup scripts read unset variables: source them without -u.
+set +u; source "$MW_DEVEL_DIR/setup.bash"; set -u
 out="${1:-$MW_ROOT/out}"
 mkdir -p "$out"
 rosrun can_to_ros can_to_bag "$MW_ROOT/src/can_to_ros/data/sample_drive.candump" "$out/sample_drive.bag"
