@@ -1,9 +1,45 @@
 cmake_minimum_required(VERSION 3.16)
 project(middleway_controller)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-add_message_files(FILES MiddlewayState.msg)
+if(MW_SANITIZE)
+  find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
+else()
+  find_package(catkin REQUIRED COMPONENTS message_generation std_msgs roscpp nodelet can_to_ros gps2vsl
+    diagnostic_updater dynamic_reconfigure)
+endif()
+
+add_message_files(FILES MiddlewayState.msg PrevailingSpeed.msg SpeedSetpoint.msg)
 generate_messages(DEPENDENCIES std_msgs)
 
-catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
+if(NOT MW_SANITIZE)
+  generate_dynamic_reconfigure_options(cfg/Estimator.cfg cfg/Selector.cfg cfg/Controller.cfg)
+endif()
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES middleway_controller_core
+  CATKIN_DEPENDS message_runtime std_msgs)
+
+# ROS-free core: the laws, no roscpp, time as double seconds from message stamps.
+add_library(middleway_controller_core
+  src/core/prevailing_speed_estimator.cpp
+  src/core/speed_selector.cpp
+  src/core/speed_ramp.cpp
+  src/core/cbf_filter.cpp
+  src/core/speed_controller.cpp)
+target_include_directories(middleway_controller_core PUBLIC include)
+target_compile_options(middleway_controller_core PRIVATE -Wall -Wextra)
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(middleway_controller_test_laws test/test_core_laws.cpp)
+  target_link_libraries(middleway_controller_test_laws middleway_controller_core)
+  catkin_add_gtest(middleway_controller_test_cbf_closed_loop test/test_cbf_closed_loop.cpp)
+  target_link_libraries(middleway_controller_test_cbf_closed_loop middleway_controller_core)
+endif()
+
+if(NOT MW_SANITIZE)
+  include(cmake/ros_layer.cmake)
+endif()

@@ -32,3 +32,9 @@ bool stale_radar
 bool stale_vsl
 bool stale_lead
 bool command_published     # false when no command was sent this cycle (e.g. stale ego speed)
+# --- added by the controller package (after the contract fields above) ---
+float64 u_tg_mps2          # time-gap barrier bound (+Inf without lead)
+float64 u_ca_mps2          # collision barrier bound (+Inf without lead or when disabled)
+bool lead_stale_propagated # the lead used was propagated from a stale measurement
+uint64 rejected_nonfinite  # inputs rejected for NaN/Inf since start (all inputs of the pipeline)
+float64 pipeline_latency_s # wall time from the triggering VehicleState reaching the selector to this publication

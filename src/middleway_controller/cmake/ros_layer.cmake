@@ -1,0 +1,1 @@
+# ROS layer (filled below)
