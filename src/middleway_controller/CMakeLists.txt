@@ -21,7 +21,7 @@ endif()
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES middleway_controller_core
-  CATKIN_DEPENDS message_runtime std_msgs)
+  CATKIN_DEPENDS message_runtime std_msgs can_to_ros gps2vsl)
 
 # ROS-free core: the laws, no roscpp, time as double seconds from message stamps.
 add_library(middleway_controller_core

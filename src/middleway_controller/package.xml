@@ -16,6 +16,12 @@
   <depend>gps2vsl</depend>
   <depend>diagnostic_updater</depend>
   <depend>dynamic_reconfigure</depend>
+  <depend>pluginlib</depend>
+  <exec_depend>rosbag</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
   <test_depend>rosunit</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

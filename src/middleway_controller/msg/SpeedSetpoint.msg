@@ -18,3 +18,4 @@ float64 v_des_mps
 bool stale_cruise
 bool stale_radar
 bool stale_vsl
+uint64 rejected_nonfinite   # inputs rejected for NaN/Inf so far by the estimator and the selector

@@ -35,7 +35,7 @@ TEST(PrevailingSpeedEstimator, MeanOfAbsoluteSpeedsOfFasterTracksOnly) {
   PrevailingSpeedEstimator est(cfg);
   // ego 20 m/s: tracks at +4, +6 (faster) and -3, 0 (not faster)
   ASSERT_TRUE(est.addRadarCycle(10.0, 20.0, {track(0, 4.0), track(1, 6.0), track(2, -3.0), track(3, 0.0)}));
-  PrevailingSpeed p = est.estimate(10.0);
+  PrevailingSpeedEstimate p = est.estimate(10.0);
   ASSERT_TRUE(p.v_pr_mps.has_value());
   EXPECT_DOUBLE_EQ(*p.v_pr_mps, 25.0);
   EXPECT_EQ(p.num_observations, 2u);
@@ -52,7 +52,7 @@ TEST(PrevailingSpeedEstimator, DeploymentDefaultNeeds100DetectionsWhichIsOneTrac
   EXPECT_DOUBLE_EQ(est.config().window_s, 5.0);
   double t = 100.0;
   for (int i = 0; i < 99; ++i, t += kRadarPeriodS) est.addRadarCycle(t, 20.0, {track(0, 5.0)});
-  PrevailingSpeed p = est.estimate(t - kRadarPeriodS);
+  PrevailingSpeedEstimate p = est.estimate(t - kRadarPeriodS);
   EXPECT_FALSE(p.v_pr_mps.has_value());
   EXPECT_EQ(p.num_observations, 99u);
   est.addRadarCycle(t, 20.0, {track(0, 5.0)});

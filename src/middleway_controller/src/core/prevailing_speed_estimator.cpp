@@ -81,8 +81,8 @@ void PrevailingSpeedEstimator::expire(double t_now_s) {
   if (window_.empty()) sum_mps_ = 0.0;  // no drift from repeated add/subtract
 }
 
-PrevailingSpeed PrevailingSpeedEstimator::estimate(double t_now_s) {
-  PrevailingSpeed out;
+PrevailingSpeedEstimate PrevailingSpeedEstimator::estimate(double t_now_s) {
+  PrevailingSpeedEstimate out;
   if (!std::isfinite(t_now_s)) return out;
   expire(t_now_s);
   out.num_observations = window_.size();

@@ -45,7 +45,7 @@ struct PrevailingSpeedConfig {
   TrackValidityConfig validity;
 };
 
-struct PrevailingSpeed {
+struct PrevailingSpeedEstimate {
   std::optional<double> v_pr_mps;   // none when too few observations
   std::size_t num_observations = 0; // observations in the window
   std::size_t num_distinct_tracks = 0;
@@ -69,7 +69,7 @@ class PrevailingSpeedEstimator {
   bool addRadarCycle(double t_s, double v_ego_mps, const std::vector<RadarTrackObservation>& tracks);
 
   // v_pr over the window ending at t_now_s (observations older than t_now_s - window_s drop).
-  PrevailingSpeed estimate(double t_now_s);
+  PrevailingSpeedEstimate estimate(double t_now_s);
 
   void reset();
   std::uint64_t rejectedNonFinite() const { return rejected_nonfinite_; }

@@ -1,0 +1,29 @@
+<!-- The middleway pipeline: estimator, selector and controller nodelets in one manager
+     (zero-copy: messages between them pass as shared pointers).
+     separate:=true runs the same three stages as separate processes (node wrappers). -->
+<launch>
+  <arg name="manager" default="middleway_manager"/>
+  <arg name="separate" default="false"/>
+  <arg name="params" default="$(find middleway_controller)/config/middleway.yaml"/>
+  <arg name="output" default="log"/>
+
+  <rosparam command="load" file="$(arg params)"/>
+
+  <group unless="$(arg separate)">
+    <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="$(arg output)">
+      <param name="num_worker_threads" value="2"/>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="prevailing_speed_estimator"
+          args="load middleway_controller/EstimatorNodelet $(arg manager)" output="$(arg output)"/>
+    <node pkg="nodelet" type="nodelet" name="speed_selector"
+          args="load middleway_controller/SelectorNodelet $(arg manager)" output="$(arg output)"/>
+    <node pkg="nodelet" type="nodelet" name="speed_controller"
+          args="load middleway_controller/ControllerNodelet $(arg manager)" output="$(arg output)"/>
+  </group>
+
+  <group if="$(arg separate)">
+    <node pkg="middleway_controller" type="estimator_node" name="prevailing_speed_estimator" output="$(arg output)"/>
+    <node pkg="middleway_controller" type="selector_node" name="speed_selector" output="$(arg output)"/>
+    <node pkg="middleway_controller" type="controller_node" name="speed_controller" output="$(arg output)"/>
+  </group>
+</launch>

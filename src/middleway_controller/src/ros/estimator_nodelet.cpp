@@ -1,0 +1,128 @@
+// PrevailingSpeedEstimator as a nodelet: /car/radar/tracks + /car/state -> middleway/prevailing_speed.
+#include <atomic>
+#include <memory>
+#include <mutex>
+
+#include <can_to_ros/RadarTracks.h>
+#include <can_to_ros/VehicleState.h>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include "middleway_controller/EstimatorConfig.h"
+#include "middleway_controller/PrevailingSpeed.h"
+#include "middleway_controller/core/prevailing_speed_estimator.h"
+#include "middleway_controller/ros/conversions.h"
+
+namespace middleway_controller {
+
+class EstimatorNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    reconfigure_ = std::make_unique<dynamic_reconfigure::Server<EstimatorConfig>>(config_mutex_, pnh);
+    reconfigure_->setCallback([this](EstimatorConfig& c, uint32_t) { configure(c); });
+
+    pub_ = nh.advertise<PrevailingSpeed>("middleway/prevailing_speed", 10);
+    sub_state_ = nh.subscribe("car/state", 10, &EstimatorNodelet::onVehicleState, this,
+                              ros::TransportHints().tcpNoDelay());
+    sub_tracks_ = nh.subscribe("car/radar/tracks", 10, &EstimatorNodelet::onRadarTracks, this,
+                               ros::TransportHints().tcpNoDelay());
+
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID("middleway_controller");
+    updater_->add("prevailing speed", this, &EstimatorNodelet::diagnose);
+    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
+  }
+
+  void configure(const EstimatorConfig& c) {
+    PrevailingSpeedConfig cfg;
+    cfg.window_s = c.window_s;
+    cfg.min_observations = static_cast<std::size_t>(c.min_observations);
+    cfg.min_distinct_tracks = static_cast<std::size_t>(c.min_distinct_tracks);
+    cfg.validity.min_long_dist_m = c.min_long_dist_m;
+    cfg.validity.max_long_dist_m = c.max_long_dist_m;
+    cfg.validity.max_abs_lat_dist_m = c.max_abs_lat_dist_m;
+    cfg.validity.openpilot_score_hold = c.openpilot_score_hold;
+    cfg.validity.score_hold_min = c.score_hold_min;
+    std::lock_guard<std::mutex> lock(mutex_);
+    estimator_.setConfig(cfg);
+    max_ego_age_s_ = c.max_ego_age_s;
+  }
+
+  void onVehicleState(const can_to_ros::VehicleState::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!allFinite({msg->speed_mps, msg->header.stamp.toSec()})) {
+      ++rejected_nonfinite_;
+      return;
+    }
+    ego_ = msg;
+  }
+
+  void onRadarTracks(const can_to_ros::RadarTracks::ConstPtr& msg) {
+    auto out = boost::make_shared<PrevailingSpeed>();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const double t_s = msg->header.stamp.toSec();
+      // The ego speed "at the stamp": the latest one, if it is close enough to the radar cycle.
+      if (!ego_ || std::abs(t_s - ego_->header.stamp.toSec()) > max_ego_age_s_) {
+        ++cycles_without_ego_;
+      } else {
+        std::vector<RadarTrackObservation> tracks;
+        tracks.reserve(msg->tracks.size());
+        for (const auto& t : msg->tracks) tracks.push_back(toObservation(t));
+        estimator_.addRadarCycle(t_s, ego_->speed_mps, tracks);
+      }
+      last_ = estimator_.estimate(t_s);
+      out->header.stamp = msg->header.stamp;
+      out->valid = last_.v_pr_mps.has_value();
+      out->v_pr_mps = last_.v_pr_mps.value_or(0.0);
+      out->num_observations = static_cast<uint32_t>(last_.num_observations);
+      out->num_distinct_tracks = static_cast<uint32_t>(last_.num_distinct_tracks);
+      out->window_s = estimator_.config().window_s;
+      out->rejected_nonfinite = estimator_.rejectedNonFinite() + rejected_nonfinite_;
+      ++cycles_;
+    }
+    pub_.publish(out);  // shared_ptr: zero-copy to subscribers in the same manager
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const uint64_t rejected = estimator_.rejectedNonFinite() + rejected_nonfinite_;
+    if (cycles_ == 0) {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no radar cycle received");
+    } else if (rejected > 0) {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "non-finite inputs rejected");
+    } else if (!last_.v_pr_mps) {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "v_pr none: too few observations");
+    } else {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "v_pr valid");
+    }
+    stat.add("v_pr_mps", last_.v_pr_mps.value_or(0.0));
+    stat.add("num_observations", last_.num_observations);
+    stat.add("num_distinct_tracks", last_.num_distinct_tracks);
+    stat.add("radar_cycles", cycles_);
+    stat.add("cycles_without_fresh_ego_speed", cycles_without_ego_);
+    stat.add("rejected_nonfinite", rejected);
+  }
+
+  std::mutex mutex_;
+  boost::recursive_mutex config_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<EstimatorConfig>> reconfigure_;
+  PrevailingSpeedEstimator estimator_;
+  PrevailingSpeedEstimate last_{};
+  double max_ego_age_s_ = 0.5;
+  can_to_ros::VehicleState::ConstPtr ego_;
+  uint64_t rejected_nonfinite_ = 0, cycles_ = 0, cycles_without_ego_ = 0;
+  ros::Publisher pub_;
+  ros::Subscriber sub_state_, sub_tracks_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::Timer diag_timer_;
+};
+
+}  // namespace middleway_controller
+
+PLUGINLIB_EXPORT_CLASS(middleway_controller::EstimatorNodelet, nodelet::Nodelet)
