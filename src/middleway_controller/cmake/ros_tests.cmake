@@ -1,0 +1,7 @@
+# rostests of the ROS layer (replay of the scripted input bag through the nodelet manager and,
+# the same check, through the three node wrappers as separate processes).
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/scenario_replay.test)
+  add_rostest(test/scenario_replay.test ARGS separate:=true)
+endif()
