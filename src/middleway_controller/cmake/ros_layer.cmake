@@ -35,3 +35,8 @@ install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 
 include(cmake/ros_tests.cmake OPTIONAL)
+
+# Latency benchmark (built, not run by ctest): benchmark/run_latency_benchmark.sh
+add_executable(middleway_latency_benchmark benchmark/latency_benchmark.cpp)
+add_dependencies(middleway_latency_benchmark ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+target_link_libraries(middleway_latency_benchmark ${catkin_LIBRARIES})
