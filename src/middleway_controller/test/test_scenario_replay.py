@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Checks the pipeline's reaction to bags/controller_scenario.bag against the laws.
 
-The scenario (bags/make_controller_bags.py, times after T0 = 1000 s):
+The scenario (bags/controller_make_bags.py, times after T0 = 1000 s):
   0-5 disengaged | 5 engaged outside the corridor | 15 corridor, VSL 50 mph, traffic 22 m/s
   | 30 traffic 29 m/s, set speed 31 | 42 cut-in 30 m ahead, 1 m/s slower | 52 lead gone,
   radar silent | 56 last VSL | 62 last ego speed | 64 end.

@@ -9,7 +9,7 @@ Header stamps equal the bag time, starting at T0 = 1000 s.
 
 Usage (Debian's python, with the workspace's messages on the path):
     source scripts/env.sh && source devel/setup.bash
-    /usr/bin/python3 bags/make_controller_bags.py [--out bags]
+    /usr/bin/python3 bags/controller_make_bags.py [--out bags]
 The rostest in src/middleway_controller/test/ replays bags/controller_scenario.bag and
 checks the expectations listed in bags/README.md.
 """
