@@ -3,6 +3,7 @@ project(middleway_controller)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+option(MW_SANITIZE "build only the ROS-free core, its gtests and fuzzers, with ASan/UBSan" OFF)
 
 if(MW_SANITIZE)
   find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
@@ -13,6 +14,11 @@ endif()
 
 add_message_files(FILES MiddlewayState.msg PrevailingSpeed.msg SpeedSetpoint.msg)
 generate_messages(DEPENDENCIES std_msgs)
+
+if(MW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 if(NOT MW_SANITIZE)
   generate_dynamic_reconfigure_options(cfg/Estimator.cfg cfg/Selector.cfg cfg/Controller.cfg)
@@ -38,6 +44,14 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(middleway_controller_test_laws middleway_controller_core)
   catkin_add_gtest(middleway_controller_test_cbf_closed_loop test/test_cbf_closed_loop.cpp)
   target_link_libraries(middleway_controller_test_cbf_closed_loop middleway_controller_core)
+  if(MW_SANITIZE)
+    add_executable(middleway_controller_fuzz_pipeline test/fuzz_pipeline.cpp)
+    target_compile_options(middleway_controller_fuzz_pipeline PRIVATE -fsanitize=fuzzer)
+    target_link_options(middleway_controller_fuzz_pipeline PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(middleway_controller_fuzz_pipeline middleway_controller_core)
+    add_test(NAME middleway_controller_fuzz_pipeline
+      COMMAND middleway_controller_fuzz_pipeline -max_total_time=20 -rss_limit_mb=1024)
+  endif()
 endif()
 
 if(NOT MW_SANITIZE)
