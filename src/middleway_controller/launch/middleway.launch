@@ -3,6 +3,9 @@
      separate:=true runs the same three stages as separate processes (node wrappers). -->
 <launch>
   <arg name="manager" default="middleway_manager"/>
+  <!-- start_manager:=false loads the nodelets into an existing manager of that name
+       (e.g. the one can_to_ros runs in), for zero-copy from the vehicle interface too -->
+  <arg name="start_manager" default="true"/>
   <arg name="separate" default="false"/>
   <arg name="params" default="$(find middleway_controller)/config/middleway.yaml"/>
   <arg name="output" default="log"/>
@@ -10,7 +13,7 @@
   <rosparam command="load" file="$(arg params)"/>
 
   <group unless="$(arg separate)">
-    <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="$(arg output)">
+    <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="$(arg output)">
       <param name="num_worker_threads" value="2"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="prevailing_speed_estimator"

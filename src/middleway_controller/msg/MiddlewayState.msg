@@ -38,3 +38,4 @@ float64 u_ca_mps2          # collision barrier bound (+Inf without lead or when 
 bool lead_stale_propagated # the lead used was propagated from a stale measurement
 uint64 rejected_nonfinite  # inputs rejected for NaN/Inf since start (all inputs of the pipeline)
 float64 pipeline_latency_s # wall time from the triggering VehicleState reaching the selector to this publication
+float64 lead_age_s         # cycle time minus the stamp of the lead measurement used (NaN when none)

@@ -86,7 +86,7 @@ class ScenarioReplay(unittest.TestCase):
             self.assertAlmostEqual(s.u_mps2, KP * (V_LIMIT - 21.35), places=6)
 
     def test_middleway_mode_tracks_prevailing_speed_minus_offset(self):
-        for s in self.window(37.0, 41.5):
+        for s in self.window(37.5, 41.5):  # samples from the ego transition (to 32 s) have left the window
             self.assertEqual(s.mode_name, "Middleway")
             self.assertAlmostEqual(s.v_pr_mps, 29.0, places=9)   # only the new traffic in the window
             self.assertGreaterEqual(s.num_observations, 100)
@@ -99,7 +99,9 @@ class ScenarioReplay(unittest.TestCase):
             t = s.header.stamp.to_sec() - T0
             self.assertEqual(s.mode_name, "CBF")
             self.assertTrue(s.lead_valid)
-            self.assertAlmostEqual(s.gap_m, 30.0 - (t - 42.0), delta=0.06)  # lead at 20 Hz
+            # the latest lead message (20 Hz) at its own stamp: gap = 30 - 1 m/s (t_lead - 42)
+            self.assertTrue(-0.5 < s.lead_age_s < 0.5, s.lead_age_s)
+            self.assertAlmostEqual(s.gap_m, 30.0 - (t - s.lead_age_s - 42.0), places=6)
             self.assertAlmostEqual(s.v_lead_mps, 23.0, places=6)
             u_tg = K / T_MIN * (s.gap_m - (T_MIN * s.v_ego_mps + S_MIN)) + (s.v_lead_mps - s.v_ego_mps) / T_MIN
             self.assertAlmostEqual(s.u_safe_mps2, u_tg, places=6)

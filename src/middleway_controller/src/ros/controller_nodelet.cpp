@@ -114,6 +114,7 @@ class ControllerNodelet : public nodelet::Nodelet {
           ++cycles_without_command_;
         }
       }
+      state->lead_age_s = lead_ ? t_s - lead_->t_s : std::numeric_limits<double>::quiet_NaN();
       state->stale_lead = !lead_ || !(t_s - lead_->t_s <= controller_.config().cbf.lead_max_age_s);
       state->rejected_nonfinite = sp->rejected_nonfinite + rejected_nonfinite_;
       last_mode_ = state->mode;
@@ -166,7 +167,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     s.v_mid_mps = sp.v_mid_mps;
     s.v_des_mps = sp.v_des_mps;
     s.v_ramp_mps = s.u_nom_mps2 = s.u_mps2 = s.gap_m = s.v_lead_mps = nan;
-    s.u_safe_mps2 = s.u_tg_mps2 = s.u_ca_mps2 = nan;
+    s.u_safe_mps2 = s.u_tg_mps2 = s.u_ca_mps2 = s.lead_age_s = nan;
     s.stale_cruise = sp.stale_cruise;
     s.stale_radar = sp.stale_radar;
     s.stale_vsl = sp.stale_vsl;
