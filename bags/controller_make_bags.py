@@ -10,8 +10,8 @@ Header stamps equal the bag time, starting at T0 = 1000 s.
 Usage (Debian's python, with the workspace's messages on the path):
     source scripts/env.sh && source devel/setup.bash
     /usr/bin/python3 bags/controller_make_bags.py [--out bags]
-The rostest in src/middleway_controller/test/ replays bags/controller_scenario.bag and
-checks the expectations listed in bags/README.md.
+The rostests in src/middleway_controller/test/ replay bags/controller_scenario.bag and
+bags/controller_radar_rules.bag and check the expectations listed in bags/README.md.
 """
 import argparse
 import math
@@ -193,14 +193,91 @@ def write_scenario(path):
     return len(msgs)
 
 
+# --- the controller_radar_rules timeline: the track validity rule, the 100-detection threshold
+# in time, a drive-mode change and a gap in the ego speed ---
+RR_END_S = 30.0
+RR_FAST_FROM_S = 2.0      # the only valid faster vehicle appears (30 m/s, 60 m ahead)
+RR_ECO_S = 15.0           # the driver selects eco: offset 6
+RR_EGO_GAP = (20.0, 21.0) # no VehicleState in between (stale ego), resumes at 21 s
+RR_EGO_MPS = 24.0
+RR_LIMIT_MPS = 55 * MPH   # 24.587 m/s
+RR_SET_MPS = 33.0
+
+
+def rr_radar_tracks(t):
+    m = RadarTracks()
+    m.header.stamp = stamp(t)
+    for i in range(16):
+        tr = RadarTrack()
+        tr.index = i
+        tr.score = 60.0
+        tr.rel_accel_mps2 = 0.0
+        tr.valid = False
+        tr.long_dist_m = 255.0
+        tr.lat_dist_m = 0.0
+        tr.rel_speed_mps = 0.0
+        if i == 0 and t >= RR_FAST_FROM_S - 1e-9:
+            tr.valid, tr.long_dist_m, tr.lat_dist_m, tr.rel_speed_mps = True, 60.0, 3.6, 30.0 - RR_EGO_MPS
+            tr.new_track = abs(t - RR_FAST_FROM_S) < 1e-9
+        # fast clutter that a rule-less estimator (the deployment's) would count: +15 m/s
+        elif i == 5:
+            tr.valid, tr.long_dist_m, tr.lat_dist_m, tr.rel_speed_mps = False, 50.0, 1.0, 15.0
+            tr.score = 10.0  # VALID clear and a low score: not held by the openpilot rule
+        elif i == 6:
+            tr.valid, tr.long_dist_m, tr.lat_dist_m, tr.rel_speed_mps = True, 230.0, 0.0, 15.0  # beyond 200 m
+        elif i == 7:
+            tr.valid, tr.long_dist_m, tr.lat_dist_m, tr.rel_speed_mps = True, 40.0, 20.0, 15.0  # 20 m to the side
+        elif i == 8:
+            tr.valid, tr.long_dist_m, tr.lat_dist_m, tr.rel_speed_mps = True, 0.4, 0.0, 15.0   # closer than 1 m
+        m.tracks.append(tr)
+    return m
+
+
+def write_radar_rules(path):
+    msgs = []
+    for t in ticks(50.0, RR_END_S):
+        if RR_EGO_GAP[0] < t < RR_EGO_GAP[1] - 1e-9:
+            continue
+        s = vehicle_state(t, RR_EGO_MPS)
+        s.drive_mode = VehicleState.DRIVE_MODE_ECO if t >= RR_ECO_S else VehicleState.DRIVE_MODE_SPORT
+        msgs.append((t, "/car/state", s))
+    for t in ticks(33.0, RR_END_S):
+        c = CruiseState()
+        c.header.stamp = stamp(t)
+        c.main_on = c.engaged = c.controls_allowed = True
+        c.cruise_state = 8
+        c.set_speed_mps = RR_SET_MPS
+        msgs.append((t, "/car/cruise", c))
+    for t in ticks(20.0, RR_END_S):
+        l = LeadVehicle()
+        l.header.stamp = stamp(t)
+        l.valid, l.distance_m = False, 252.0
+        msgs.append((t, "/car/lead", l))
+        msgs.append((t, "/car/radar/tracks", rr_radar_tracks(t)))
+    for t in ticks(1.0, RR_END_S):
+        v = VslState()
+        v.header.stamp = stamp(t)
+        v.in_corridor, v.valid = True, True
+        v.direction = VslState.DIRECTION_EAST
+        v.gantry_id, v.gantry_mile_marker, v.vehicle_mile_marker, v.distance_to_gantry_m = 7, 55.0, 54.9, 160.0
+        v.posted_limit_mps, v.posted_limit_mph, v.age_s = RR_LIMIT_MPS, 55.0, 1.0
+        msgs.append((t, "/vsl/state", v))
+    msgs.sort(key=lambda m: (m[0], m[1]))
+    with rosbag.Bag(path, "w", compression=rosbag.Compression.BZ2) as bag:
+        for t, topic, msg in msgs:
+            bag.write(topic, msg, stamp(t))
+    return len(msgs)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default=os.path.dirname(os.path.abspath(__file__)))
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
-    path = os.path.join(args.out, "controller_scenario.bag")
-    n = write_scenario(path)
-    print("wrote %s: %d messages, %.2f MB" % (path, n, os.path.getsize(path) / 1e6))
+    for name, writer in (("controller_scenario.bag", write_scenario), ("controller_radar_rules.bag", write_radar_rules)):
+        path = os.path.join(args.out, name)
+        n = writer(path)
+        print("wrote %s: %d messages, %.2f MB" % (path, n, os.path.getsize(path) / 1e6))
     return 0
 
 
