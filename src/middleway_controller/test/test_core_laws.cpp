@@ -155,6 +155,24 @@ TEST(PrevailingSpeedEstimator, TimeGoingBackClearsTheWindow) {
   EXPECT_EQ(est.estimate(10.0).num_observations, 1u);
 }
 
+TEST(EgoSpeedHistory, EgoSpeedAtTheRadarStamp) {
+  EgoSpeedHistory h;
+  EXPECT_FALSE(h.at(1.0, 0.5).has_value());
+  h.add(1.00, 20.0);
+  h.add(1.02, 21.0);
+  EXPECT_DOUBLE_EQ(*h.at(1.01, 0.5), 20.5);   // interpolated between the samples around it
+  EXPECT_DOUBLE_EQ(*h.at(1.02, 0.5), 21.0);
+  EXPECT_DOUBLE_EQ(*h.at(1.30, 0.5), 21.0);   // after the newest: the newest, within the gap
+  EXPECT_FALSE(h.at(1.60, 0.5).has_value());  // too far from any sample
+  EXPECT_DOUBLE_EQ(*h.at(0.90, 0.5), 20.0);   // before the oldest: the oldest
+  EXPECT_FALSE(h.add(1.04, std::numeric_limits<double>::quiet_NaN()));
+  h.add(5.00, 30.0);                          // a 4 s hole: no interpolation across it
+  EXPECT_DOUBLE_EQ(*h.at(1.10, 0.5), 21.0);
+  EXPECT_FALSE(h.at(3.00, 0.5).has_value());
+  h.add(2.0, 10.0);                           // time went back: history restarts
+  EXPECT_DOUBLE_EQ(*h.at(2.1, 0.5), 10.0);
+}
+
 // ---------------------------------------------------------------- SpeedSelector
 namespace {
 SpeedSelectorInput engagedInput(double v_pr, double v_vsl, DriveMode mode = DriveMode::kSport,

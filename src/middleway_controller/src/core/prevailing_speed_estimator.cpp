@@ -1,6 +1,9 @@
 #include "middleway_controller/core/prevailing_speed_estimator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 
 namespace middleway_controller {
 
@@ -8,6 +11,41 @@ namespace {
 // LONG_DIST >= 255 m is the radar's "no target" value (openpilot treats it so).
 constexpr double kNoTargetLongDistM = 255.0;
 }  // namespace
+
+bool EgoSpeedHistory::add(double t_s, double v_mps) {
+  if (!std::isfinite(t_s) || !std::isfinite(v_mps)) return false;
+  if (!samples_.empty() && t_s < samples_.back().first) samples_.clear();
+  samples_.emplace_back(t_s, v_mps);
+  while (samples_.size() > capacity_) samples_.pop_front();
+  return true;
+}
+
+std::optional<double> EgoSpeedHistory::at(double t_s, double max_gap_s) const {
+  if (samples_.empty() || !std::isfinite(t_s)) return std::nullopt;
+  // first sample with stamp >= t_s
+  auto after = std::lower_bound(samples_.begin(), samples_.end(), t_s,
+                                [](const std::pair<double, double>& s, double t) { return s.first < t; });
+  if (after != samples_.end() && after != samples_.begin()) {
+    const auto before = std::prev(after);
+    const double span_s = after->first - before->first;
+    if (span_s <= max_gap_s) {
+      const double w = span_s > 0.0 ? (t_s - before->first) / span_s : 0.0;
+      return before->second + w * (after->second - before->second);
+    }
+  }
+  double best_gap_s = std::numeric_limits<double>::infinity();
+  double best_v = 0.0;
+  for (auto it : {after, after == samples_.begin() ? samples_.end() : std::prev(after)}) {
+    if (it == samples_.end()) continue;
+    const double gap_s = std::abs(it->first - t_s);
+    if (gap_s < best_gap_s) {
+      best_gap_s = gap_s;
+      best_v = it->second;
+    }
+  }
+  if (best_gap_s <= max_gap_s) return best_v;
+  return std::nullopt;
+}
 
 PrevailingSpeedEstimator::PrevailingSpeedEstimator(PrevailingSpeedConfig config) : config_(config) {}
 

@@ -55,11 +55,7 @@ class EstimatorNodelet : public nodelet::Nodelet {
 
   void onVehicleState(const can_to_ros::VehicleState::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!allFinite({msg->speed_mps, msg->header.stamp.toSec()})) {
-      ++rejected_nonfinite_;
-      return;
-    }
-    ego_ = msg;
+    if (!ego_history_.add(msg->header.stamp.toSec(), msg->speed_mps)) ++rejected_nonfinite_;
   }
 
   void onRadarTracks(const can_to_ros::RadarTracks::ConstPtr& msg) {
@@ -67,14 +63,15 @@ class EstimatorNodelet : public nodelet::Nodelet {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       const double t_s = msg->header.stamp.toSec();
-      // The ego speed "at the stamp": the latest one, if it is close enough to the radar cycle.
-      if (!ego_ || std::abs(t_s - ego_->header.stamp.toSec()) > max_ego_age_s_) {
+      // The ego speed at the radar stamp (interpolated between the ego samples around it).
+      const std::optional<double> v_ego = ego_history_.at(t_s, max_ego_age_s_);
+      if (!v_ego) {
         ++cycles_without_ego_;
       } else {
         std::vector<RadarTrackObservation> tracks;
         tracks.reserve(msg->tracks.size());
         for (const auto& t : msg->tracks) tracks.push_back(toObservation(t));
-        estimator_.addRadarCycle(t_s, ego_->speed_mps, tracks);
+        estimator_.addRadarCycle(t_s, *v_ego, tracks);
       }
       last_ = estimator_.estimate(t_s);
       out->header.stamp = msg->header.stamp;
@@ -115,7 +112,7 @@ class EstimatorNodelet : public nodelet::Nodelet {
   PrevailingSpeedEstimator estimator_;
   PrevailingSpeedEstimate last_{};
   double max_ego_age_s_ = 0.5;
-  can_to_ros::VehicleState::ConstPtr ego_;
+  EgoSpeedHistory ego_history_;
   uint64_t rejected_nonfinite_ = 0, cycles_ = 0, cycles_without_ego_ = 0;
   ros::Publisher pub_;
   ros::Subscriber sub_state_, sub_tracks_;

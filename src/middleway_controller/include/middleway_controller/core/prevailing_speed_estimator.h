@@ -51,6 +51,22 @@ struct PrevailingSpeedEstimate {
   std::size_t num_distinct_tracks = 0;
 };
 
+// The ego speed at a given stamp, from the recent ego-speed messages: linear interpolation
+// between the two samples around the stamp, else the nearest sample if it is within
+// max_gap_s, else none. (The radar cycle and the SPEED frame are stamped independently.)
+class EgoSpeedHistory {
+ public:
+  explicit EgoSpeedHistory(std::size_t capacity = 64) : capacity_(capacity) {}
+  // Non-finite samples are ignored (returns false); a stamp older than the newest clears.
+  bool add(double t_s, double v_mps);
+  std::optional<double> at(double t_s, double max_gap_s) const;
+  void clear() { samples_.clear(); }
+
+ private:
+  std::size_t capacity_;
+  std::deque<std::pair<double, double>> samples_;  // (t_s, v_mps), increasing t_s
+};
+
 class PrevailingSpeedEstimator {
  public:
   explicit PrevailingSpeedEstimator(PrevailingSpeedConfig config = {});
