@@ -40,3 +40,7 @@ include(cmake/ros_tests.cmake OPTIONAL)
 add_executable(middleway_latency_benchmark benchmark/latency_benchmark.cpp)
 add_dependencies(middleway_latency_benchmark ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 target_link_libraries(middleway_latency_benchmark ${catkin_LIBRARIES})
+
+# Closed-loop trace for the README's CBF figure (scripts/plot_cbf_closed_loop.py)
+add_executable(cbf_closed_loop_trace tools/cbf_closed_loop_trace.cpp)
+target_link_libraries(cbf_closed_loop_trace middleway_controller_core)
