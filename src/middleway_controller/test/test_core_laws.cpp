@@ -391,6 +391,39 @@ TEST(SpeedController, ModeIsCbfExactlyWhenTheBarrierIsBelowTheNominal) {
   EXPECT_EQ(ctl.step(in).mode, Mode::kDisengaged);
 }
 
+TEST(SpeedController, ModeAtEachBoundary) {
+  SpeedSelector sel;
+  // VSL | Middleway at v_pr - v_offset = v_vsl (normal offset 4)
+  EXPECT_EQ(sel.select(engagedInput(26.0, 22.0, DriveMode::kNormal)).mode, Mode::kVsl);
+  EXPECT_EQ(sel.select(engagedInput(26.0 + 1e-9, 22.0, DriveMode::kNormal)).mode, Mode::kMiddleway);
+  // Normal | VSL: whether a valid VSL exists
+  SpeedSelectorInput no_vsl = engagedInput(26.0, 22.0);
+  no_vsl.v_vsl_mps.reset();
+  EXPECT_EQ(sel.select(no_vsl).mode, Mode::kNormal);
+  // Disengaged | engaged
+  no_vsl.engaged = false;
+  EXPECT_EQ(sel.select(no_vsl).mode, Mode::kDisengaged);
+  // CBF at u_safe = u_nom: not yet (strictly below overrides). At engagement v_ramp = v, so
+  // u_nom = 0, and a lead on the safe set's boundary at equal speed gives u_safe = 0.
+  SpeedControllerConfig cfg;
+  cfg.cbf.collision_barrier = false;
+  SpeedController ctl(cfg);
+  ControlInput in;
+  in.t_s = 3.0;
+  in.engaged = true;
+  in.v_ego_mps = 20.0;
+  in.v_des_mps = 25.0;
+  in.selector_mode = Mode::kVsl;
+  in.lead = LeadMeasurement{true, 55.0, 0.0, 3.0};
+  ControlOutput out = ctl.step(in);
+  EXPECT_DOUBLE_EQ(out.u_nom_mps2, 0.0);
+  EXPECT_DOUBLE_EQ(out.cbf.u_safe_mps2, 0.0);
+  EXPECT_EQ(out.mode, Mode::kVsl);
+  in.lead = LeadMeasurement{true, 55.0 - 1e-6, 0.0, 3.0};
+  ctl.reset();
+  EXPECT_EQ(ctl.step(in).mode, Mode::kCbf);
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
