@@ -3,7 +3,7 @@
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/scenario_replay.test)
-  add_rostest(test/scenario_replay.test ARGS separate:=true)
+  add_rostest(test/scenario_replay.test ARGS separate:=true rate:=0.5)
   add_rostest(test/radar_rules_replay.test)
   add_rostest(test/live_pipeline.test)
 endif()
