@@ -47,8 +47,9 @@ class ScenarioReplay(unittest.TestCase):
         # Staleness the bag does not script (ego speed or cruise state older than their max
         # age because the machine stalled the pipeline): reported, bounded below, and left
         # out of the law checks, which are about the laws and not the machine's load.
+        # (From 0.5 s: the first cycle can precede the first /clock and is stale by design.)
         cls.load_stalls = [s for s in cls.states if (s.stale_ego or s.stale_cruise)
-                           and s.header.stamp.to_sec() - T0 < 62.0]
+                           and 0.5 <= s.header.stamp.to_sec() - T0 < 62.0]
         for s in cls.load_stalls:
             print("load stall: t=%.3f stale_ego=%s stale_cruise=%s" % (
                 s.header.stamp.to_sec() - T0, s.stale_ego, s.stale_cruise))
