@@ -1,0 +1,27 @@
+# The car side of can_to_ros: SocketCAN source/sink, the ACC_CONTROL command gate and sender,
+# their nodelet, the ROS-free socketcan_bridge tool, their tests and the receive benchmark.
+# Included at the end of src/can_to_ros/CMakeLists.txt.
+
+# ROS-free core (Linux SocketCAN + std only).
+add_library(can_to_ros_vehicle_io
+  src/socketcan.cpp
+  src/accel_command.cpp
+  src/accel_command_codec.cpp)
+target_include_directories(can_to_ros_vehicle_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(can_to_ros_vehicle_io PUBLIC cxx_std_17)
+set_target_properties(can_to_ros_vehicle_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# socketcan_bridge: live bus -> JSON lines (kernel stamps), and a tx mode driving the gate.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(socketcan_bridge src/socketcan_bridge.cpp)
+target_link_libraries(socketcan_bridge can_to_ros_vehicle_io nlohmann_json::nlohmann_json)
+set_target_properties(socketcan_bridge PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(accel_command_gate_test test/accel_command_gate_test.cpp)
+  target_link_libraries(accel_command_gate_test can_to_ros_vehicle_io)
+  # Skips on a kernel without AF_CAN; the qemu test runs it for real (MW_REQUIRE_SOCKETCAN=1).
+  catkin_add_gtest(socketcan_test test/socketcan_test.cpp)
+  target_link_libraries(socketcan_test can_to_ros_vehicle_io)
+endif()

@@ -1,0 +1,283 @@
+// The acceleration command's safety gate, the transmit allow-list and the ACC_CONTROL bytes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "can_to_ros/accel_command.h"
+
+using namespace can_to_ros;
+
+namespace {
+
+struct RecordingSink : FrameSink {
+  std::vector<Frame> frames;
+  bool accept = true;
+  bool send(const Frame& f) override {
+    if (!accept) return false;
+    frames.push_back(f);
+    return true;
+  }
+  std::string describe() const override { return "recording"; }
+};
+
+int16_t accelRaw(const Frame& f) { return static_cast<int16_t>((f.data[0] << 8) | f.data[1]); }
+
+bool toyotaChecksumOk(const Frame& f) {
+  unsigned sum = f.dlc + (f.id & 0xFF) + (f.id >> 8);
+  for (int i = 0; i + 1 < f.dlc; ++i) sum += f.data[i];
+  return (sum & 0xFF) == f.data[f.dlc - 1];
+}
+
+// An engaged gate whose engagement hold is over at t = 10 s.
+AccelCommandGate engagedGate(AccelGateConfig cfg = {}) {
+  AccelCommandGate g(cfg);
+  g.onCruiseState(8.5, true);
+  g.onCruiseState(10.0, true);
+  return g;
+}
+
+}  // namespace
+
+TEST(AccelGate, NothingActionableWithoutCruiseState) {
+  AccelCommandGate g;
+  g.onCommand(1.0, 1.0);
+  const GateDecision d = g.decide(1.0);
+  EXPECT_TRUE(d.transmit);  // the heartbeat still goes out, neutral
+  EXPECT_FALSE(d.command.actuate);
+  EXPECT_EQ(d.command.accel_mps2, 0.0);
+  EXPECT_EQ(d.reason, GateReason::kNoCruiseState);
+  EXPECT_EQ(g.count(GateReason::kNoCruiseState), 1u);
+}
+
+TEST(AccelGate, NothingActionableWhenNotEngaged) {
+  AccelCommandGate g;
+  g.onCruiseState(1.0, false);
+  g.onCommand(1.0, 1.5);
+  const GateDecision d = g.decide(1.05);
+  EXPECT_FALSE(d.command.actuate);
+  EXPECT_EQ(d.command.accel_mps2, 0.0);
+  EXPECT_EQ(d.reason, GateReason::kNotEngaged);
+  EXPECT_DOUBLE_EQ(d.requested_mps2, 1.5);
+}
+
+TEST(AccelGate, ZeroForTheFirstSecondAfterEngagement) {
+  AccelCommandGate g;
+  g.onCruiseState(0.0, false);
+  g.onCruiseState(5.0, true);  // engagement
+  for (double t = 5.0; t < 5.99; t += 1.0 / 30.0) {
+    g.onCommand(t, 1.0);
+    g.onCruiseState(t, true);
+    const GateDecision d = g.decide(t);
+    EXPECT_EQ(d.reason, GateReason::kEngageHold) << t;
+    EXPECT_TRUE(d.command.actuate);
+    EXPECT_EQ(d.command.accel_mps2, 0.0);
+  }
+  g.onCommand(6.01, 1.0);
+  g.onCruiseState(6.01, true);
+  const GateDecision d = g.decide(6.01);
+  EXPECT_EQ(d.reason, GateReason::kActive);
+  EXPECT_DOUBLE_EQ(d.command.accel_mps2, 1.0);
+  EXPECT_EQ(g.engagements(), 1u);
+}
+
+TEST(AccelGate, DisengageIsImmediateAndReengageHoldsAgain) {
+  AccelCommandGate g = engagedGate();
+  g.onCommand(10.0, 0.5);
+  EXPECT_EQ(g.decide(10.0).reason, GateReason::kActive);
+  g.onCruiseState(10.03, false);  // brake pressed
+  g.onCommand(10.03, 0.5);
+  const GateDecision off = g.decide(10.03);
+  EXPECT_EQ(off.reason, GateReason::kNotEngaged);
+  EXPECT_FALSE(off.command.actuate);
+  g.onCruiseState(10.5, true);
+  g.onCommand(10.5, 0.5);
+  EXPECT_EQ(g.decide(10.5).reason, GateReason::kEngageHold);
+  EXPECT_EQ(g.engagements(), 2u);
+}
+
+TEST(AccelGate, ClampsToVehicleLimits) {
+  AccelCommandGate g = engagedGate();
+  g.onCommand(10.0, 5.0);
+  GateDecision d = g.decide(10.0);
+  EXPECT_EQ(d.reason, GateReason::kActive);
+  EXPECT_TRUE(d.clamped);
+  EXPECT_DOUBLE_EQ(d.command.accel_mps2, 2.0);
+  g.onCommand(10.0, -9.0);
+  d = g.decide(10.0);
+  EXPECT_DOUBLE_EQ(d.command.accel_mps2, -3.5);
+  g.onCommand(10.0, -3.5);
+  d = g.decide(10.0);
+  EXPECT_FALSE(d.clamped);
+  EXPECT_DOUBLE_EQ(d.command.accel_mps2, -3.5);
+  EXPECT_EQ(g.clamped_count(), 2u);
+}
+
+TEST(AccelGate, StaleOrFutureCommandIsNotActedOn) {
+  AccelCommandGate g = engagedGate();
+  g.onCommand(9.81, 1.0);  // 0.19 s old at t = 10
+  EXPECT_EQ(g.decide(10.0).reason, GateReason::kActive);
+  g.onCommand(9.79, 1.0);  // 0.21 s old
+  GateDecision d = g.decide(10.0);
+  EXPECT_EQ(d.reason, GateReason::kCommandStale);
+  EXPECT_FALSE(d.command.actuate);
+  EXPECT_EQ(d.command.accel_mps2, 0.0);
+  g.onCommand(10.5, 1.0);  // from the future: a clock problem, not a fresh command
+  EXPECT_EQ(g.decide(10.0).reason, GateReason::kCommandStale);
+  EXPECT_EQ(g.count(GateReason::kCommandStale), 2u);
+}
+
+TEST(AccelGate, ConfigurableMaxAge) {
+  AccelGateConfig cfg;
+  cfg.max_command_age_s = 0.5;
+  AccelCommandGate g = engagedGate(cfg);
+  g.onCommand(9.6, -1.0);
+  EXPECT_EQ(g.decide(10.0).reason, GateReason::kActive);
+}
+
+TEST(AccelGate, NoCommandYet) {
+  AccelCommandGate g = engagedGate();
+  const GateDecision d = g.decide(10.0);
+  EXPECT_EQ(d.reason, GateReason::kNoCommand);
+  EXPECT_FALSE(d.command.actuate);
+  EXPECT_TRUE(std::isnan(d.requested_mps2));
+}
+
+TEST(AccelGate, NanAndInfAreNotActedOnAndDoNotFallBackToOlderCommands) {
+  AccelCommandGate g = engagedGate();
+  g.onCommand(10.0, 1.0);
+  EXPECT_EQ(g.decide(10.0).reason, GateReason::kActive);
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity()}) {
+    g.onCommand(10.0, bad);
+    const GateDecision d = g.decide(10.0);
+    EXPECT_EQ(d.reason, GateReason::kCommandNotFinite);
+    EXPECT_FALSE(d.command.actuate);
+    EXPECT_EQ(d.command.accel_mps2, 0.0);
+  }
+  g.onCommand(std::numeric_limits<double>::quiet_NaN(), 1.0);  // NaN stamp
+  EXPECT_EQ(g.decide(10.0).reason, GateReason::kCommandNotFinite);
+  EXPECT_EQ(g.count(GateReason::kCommandNotFinite), 4u);
+}
+
+TEST(AccelGate, StaleCruiseStateIsNotAllowed) {
+  AccelCommandGate g = engagedGate();
+  g.onCommand(10.6, 1.0);
+  EXPECT_EQ(g.decide(10.6).reason, GateReason::kCruiseStateStale);  // last state 0.6 s old
+}
+
+TEST(AccelGate, ReadOnlyTransmitsNothing) {
+  AccelGateConfig cfg;
+  cfg.read_only = true;
+  RecordingSink sink;
+  AccelCommandSender sender(cfg, &sink);
+  sender.gate().onCruiseState(8.0, true);
+  for (int i = 0; i < 60; ++i) {
+    const double t = 10.0 + i / 30.0;
+    sender.gate().onCruiseState(t, true);
+    sender.gate().onCommand(t, 1.0);
+    const auto tick = sender.tick(t);
+    EXPECT_FALSE(tick.decision.transmit);
+    EXPECT_FALSE(tick.sent);
+  }
+  EXPECT_TRUE(sink.frames.empty());
+  EXPECT_EQ(sender.gate().count(GateReason::kReadOnly), 60u);
+}
+
+TEST(AllowList, RefusesAndCountsIdsNotOnTheList) {
+  RecordingSink sink;
+  AllowListedSink allow(&sink, {kAccControlId});
+  Frame f;
+  f.dlc = 8;
+  f.id = 0x2E4;  // STEERING_LKA: never ours to send
+  EXPECT_FALSE(allow.send(f));
+  f.id = 0x343;
+  f.is_extended = false;
+  EXPECT_TRUE(allow.send(f));
+  f.is_error = true;  // an error frame is never transmitted, whatever its id
+  EXPECT_FALSE(allow.send(f));
+  EXPECT_EQ(allow.refused(), 2u);
+  EXPECT_EQ(allow.sent(), 1u);
+  ASSERT_EQ(sink.frames.size(), 1u);
+  EXPECT_EQ(sink.frames[0].id, 0x343u);
+  sink.accept = false;
+  f.is_error = false;
+  EXPECT_FALSE(allow.send(f));
+  EXPECT_EQ(allow.failed(), 1u);
+}
+
+TEST(AllowList, IsConfiguration) {
+  RecordingSink sink;
+  AllowListedSink allow(&sink, {0x343, 0x2E4});
+  Frame f;
+  f.id = 0x2E4;
+  EXPECT_TRUE(allow.send(f));
+  AllowListedSink none(&sink, {});
+  f.id = 0x343;
+  EXPECT_FALSE(none.send(f));
+}
+
+TEST(AccControlEncoding, ActiveCommandBytesAndChecksum) {
+  AccControlCommand c;
+  c.accel_mps2 = -1.0;
+  c.actuate = true;
+  const Frame f = encodeAccControl(c);
+  EXPECT_EQ(f.id, 0x343u);
+  EXPECT_EQ(f.dlc, 8);
+  // raw -1000 = 0xFC18; 0x63 = ALLOW_LONG_PRESS 3 | MINI_CAR | ACC_TYPE 1;
+  // 0xC0 = PERMIT_BRAKING | RELEASE_STANDSTILL; checksum (8+0x43+0x03+sum) & 0xFF = 0x85.
+  const std::vector<uint8_t> want = {0xFC, 0x18, 0x63, 0xC0, 0x00, 0x00, 0x00, 0x85};
+  EXPECT_EQ(std::vector<uint8_t>(f.data.begin(), f.data.begin() + 8), want);
+  EXPECT_TRUE(toyotaChecksumOk(f));
+}
+
+TEST(AccControlEncoding, NeutralFrame) {
+  const Frame f = encodeAccControl(AccControlCommand{});
+  const std::vector<uint8_t> want = {0x00, 0x00, 0x43, 0x00, 0x00, 0x00, 0x00, 0x91};
+  EXPECT_EQ(std::vector<uint8_t>(f.data.begin(), f.data.begin() + 8), want);
+}
+
+TEST(AccControlEncoding, ScaleRoundsToMilli) {
+  for (double a : {2.0, -3.5, 0.001, -0.0015, 1.2345}) {
+    AccControlCommand c;
+    c.accel_mps2 = a;
+    c.actuate = true;
+    const Frame f = encodeAccControl(c);
+    EXPECT_EQ(accelRaw(f), std::lround(a / 0.001)) << a;
+    EXPECT_TRUE(toyotaChecksumOk(f));
+  }
+}
+
+TEST(AccelSender, EveryTickSendsOneAllowListedFrame) {
+  RecordingSink sink;
+  AccelCommandSender sender(AccelGateConfig{}, &sink);
+  sender.gate().onCruiseState(0.0, false);
+  int active = 0;
+  for (int i = 0; i < 90; ++i) {  // 3 s at 30 Hz: disengaged 1 s, then engaged
+    const double t = i / 30.0;
+    sender.gate().onCruiseState(t, t >= 1.0);
+    sender.gate().onCommand(t, 3.0);
+    const auto tick = sender.tick(t);
+    EXPECT_TRUE(tick.sent);
+    if (tick.decision.reason == GateReason::kActive) {
+      ++active;
+      EXPECT_EQ(accelRaw(tick.frame), 2000);  // clamped to +2.0
+    } else {
+      EXPECT_EQ(accelRaw(tick.frame), 0);
+    }
+  }
+  EXPECT_EQ(sink.frames.size(), 90u);
+  EXPECT_GE(active, 29);
+  EXPECT_LE(active, 31);
+  for (const Frame& f : sink.frames) {
+    EXPECT_EQ(f.id, 0x343u);
+    EXPECT_TRUE(toyotaChecksumOk(f));
+  }
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
