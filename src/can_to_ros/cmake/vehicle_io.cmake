@@ -25,3 +25,20 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(socketcan_test test/socketcan_test.cpp)
   target_link_libraries(socketcan_test can_to_ros_vehicle_io)
 endif()
+
+if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
+  # Boots Debian's kernel under qemu with vcan and runs the binaries above there; the kernel
+  # and busybox .debs are fetched once into the project's cache (next to the DBC cache).
+  if(MW_DBC_CACHE)
+    get_filename_component(_mw_cache_root "${MW_DBC_CACHE}" DIRECTORY)
+    set(MW_QEMU_CACHE "${_mw_cache_root}/qemu" CACHE PATH "Debian kernel + busybox for the qemu test")
+  else()
+    set(MW_QEMU_CACHE "${CMAKE_BINARY_DIR}/qemu_cache" CACHE PATH "Debian kernel + busybox for the qemu test")
+  endif()
+  add_test(NAME qemu_socketcan_integration
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/qemu_socketcan_test.sh
+      ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}
+      ${CMAKE_CURRENT_BINARY_DIR}/qemu_socketcan ${MW_QEMU_CACHE})
+  set_tests_properties(qemu_socketcan_integration PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -7,8 +7,13 @@
 //                       [--forbidden-id 0x2E4] [--max-age-s 0.2] [--read-only]
 //       feeds a scripted drive through the AccelCommandGate and sends ACC_CONTROL at the fixed
 //       rate; one JSON line per tick (reason, command, sent) and a summary line.
-//       Script lines: "<t_s> cruise <0|1>", "<t_s> accel <mps2|nan|inf> [<age_s>]",
-//       "<t_s> end". Times are seconds since start (monotonic clock).
+//       Script lines (times in seconds since start, monotonic clock):
+//         "<t_s> cruise <0|1>"            controls allowed from then on (refreshed every tick,
+//                                          as PCM_CRUISE repeats on the car)
+//         "<t_s> accel <mps2|nan|inf> [<age_s>]"  the controller publishes this command every
+//                                          tick from then on, stamped age_s in the past
+//         "<t_s> silence"                 the controller stops publishing
+//         "<t_s> end"
 // Exit codes: 0 ok, 2 bad usage or script.
 #include <time.h>
 
@@ -151,7 +156,7 @@ bool readScript(const std::string& path, std::vector<ScriptEvent>* events, std::
       }
       e.value = std::strtod(value.c_str(), nullptr);  // accepts nan, inf
       ss >> e.age_s;
-    } else if (e.what != "end") {
+    } else if (e.what != "end" && e.what != "silence") {
       *err = path + ":" + std::to_string(lineno) + ": unknown event '" + e.what + "'";
       return false;
     }
@@ -189,6 +194,8 @@ int runTx(const Args& a) {
   size_t next_event = 0;
   bool cruise = false;
   bool have_cruise = false;
+  bool publishing = false;
+  double cmd_mps2 = 0.0, cmd_age_s = 0.0;
   uint64_t ticks = 0, forbidden_attempts = 0;
   timespec wake{};
   clock_gettime(CLOCK_MONOTONIC, &wake);
@@ -201,9 +208,14 @@ int runTx(const Args& a) {
         cruise = e.value != 0.0;
         have_cruise = true;
       } else if (e.what == "accel") {
-        sender.gate().onCommand(t - e.age_s, e.value);
+        publishing = true;
+        cmd_mps2 = e.value;
+        cmd_age_s = e.age_s;
+      } else if (e.what == "silence") {
+        publishing = false;
       }
     }
+    if (publishing) sender.gate().onCommand(t - cmd_age_s, cmd_mps2);
     // PCM_CRUISE repeats at ~33 Hz on the car: refresh the state every tick.
     if (have_cruise) sender.gate().onCruiseState(t, cruise);
     const auto tick = sender.tick(t);

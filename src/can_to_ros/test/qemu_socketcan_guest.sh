@@ -1,0 +1,74 @@
+#!/bin/bash
+# Runs inside the qemu guest (chrooted into the host's root, read-only; $3 is writable).
+# usage: qemu_socketcan_guest.sh <bin_dir> <test_dir> <out_dir>
+set -u
+bin="$1"; tdir="$2"; out="$3"
+export PATH=/usr/sbin:/usr/bin:/sbin:/bin
+now() { date +%s.%N; }
+step() { echo "[guest $(date +%T.%N | cut -c1-12)] $*"; }
+
+step "kernel $(uname -r)"
+for i in 0 1 2; do ip link add vcan$i type vcan && ip link set vcan$i up || { echo "vcan$i failed"; exit 1; }; done
+ip -br link | grep vcan
+
+# 1. The SocketCAN gtests for real (a missing interface is a failure here).
+step "socketcan_test"
+MW_REQUIRE_SOCKETCAN=1 MW_SOCKETCAN_IFACE=vcan2 "$bin/socketcan_test" \
+  --gtest_output=xml:"$out/socketcan_test.xml" > "$out/socketcan_test.log" 2>&1
+echo $? > "$out/socketcan_test.rc"
+tail -3 "$out/socketcan_test.log"
+
+# 2. Receive: two buses from one process each, cansend in, interface down/up on vcan0.
+step "rx"
+"$bin/socketcan_bridge" rx --iface vcan0 --bus 0 --duration 9 > "$out/rx0.jsonl" 2> "$out/rx0.err" &
+rx0=$!
+"$bin/socketcan_bridge" rx --iface vcan1 --bus 1 --ids 0x180,0x190 --duration 9 > "$out/rx1.jsonl" 2> "$out/rx1.err" &
+rx1=$!
+sleep 1.5
+{
+  echo "before $(now)"
+  cansend vcan0 0B4#0000000000C81A7E       # SPEED
+  cansend vcan0 1D2#0000000800000000       # PCM_CRUISE
+  cansend vcan0 18DAF110#0102              # extended id
+  cansend vcan1 180#0102030405060708       # TRACK_A_0
+  cansend vcan1 123#DEADBEEF               # not in vcan1's kernel filter
+  cansend vcan1 190#1112131415161718       # TRACK_B_0
+  echo "after $(now)"
+  ip link set vcan0 down
+  echo "down $(now)"
+  sleep 1
+  ip link set vcan0 up
+  echo "up $(now)"
+  sleep 1.5
+  cansend vcan0 3BC#0000000000000000       # after the interface came back
+  echo "resent $(now)"
+} > "$out/rx_events.txt"
+wait $rx0 $rx1
+step "rx done"
+
+# 3. Transmit: the scripted drive through the gate onto vcan0, candump listening; an
+#    id not on the allow-list tried every tick; vcan0 down and up in the middle.
+step "tx"
+candump -D -L vcan0 > "$out/candump_tx.log" 2> "$out/candump_tx.err" &
+cd=$!
+sleep 0.5
+(sleep 3.4; echo "down $(now)"; ip link set vcan0 down; sleep 0.3; ip link set vcan0 up; echo "up $(now)") \
+  > "$out/tx_events.txt" &
+flap=$!
+"$bin/socketcan_bridge" tx --iface vcan0 --script "$tdir/qemu_socketcan_tx.script" \
+  --forbidden-id 0x2E4 > "$out/tx.jsonl" 2> "$out/tx.err"
+echo $? > "$out/tx.rc"
+wait $flap
+sleep 0.3
+kill $cd; wait $cd 2>/dev/null
+
+# 4. Read-only: the same drive, nothing may reach the bus.
+step "read-only"
+candump -D -L vcan0 > "$out/candump_ro.log" 2>/dev/null &
+cd=$!
+sleep 0.3
+printf '0 cruise 1\n0 accel 1.0\n2.0 end\n' > /run/ro.script
+"$bin/socketcan_bridge" tx --iface vcan0 --script /run/ro.script --read-only > "$out/tx_ro.jsonl" 2> "$out/tx_ro.err"
+sleep 0.3
+kill $cd; wait $cd 2>/dev/null
+step "done"
