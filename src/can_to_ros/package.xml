@@ -20,5 +20,6 @@
   <test_depend>rosunit</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelets.xml"/>
+    <nodelet plugin="${prefix}/accel_command_nodelets.xml"/>
   </export>
 </package>

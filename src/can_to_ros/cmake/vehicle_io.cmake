@@ -42,3 +42,40 @@ if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
   set_tests_properties(qemu_socketcan_integration PROPERTIES
     SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# ROS layer: the ACC_CONTROL sender nodelet and its node wrapper.
+if(NOT MW_SANITIZE)
+  find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib diagnostic_updater
+               diagnostic_msgs std_msgs)
+  add_library(can_to_ros_accel_command_nodelet src/accel_command_sender_nodelet.cpp)
+  target_include_directories(can_to_ros_accel_command_nodelet PRIVATE
+    ${CATKIN_DEVEL_PREFIX}/include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(can_to_ros_accel_command_nodelet can_to_ros_vehicle_io ${catkin_LIBRARIES})
+  add_dependencies(can_to_ros_accel_command_nodelet ${PROJECT_NAME}_generate_messages_cpp)
+  set_target_properties(can_to_ros_accel_command_nodelet PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_LIB_DESTINATION})
+
+  add_executable(accel_command_sender_node src/accel_command_sender_node.cpp)
+  target_include_directories(accel_command_sender_node PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(accel_command_sender_node ${catkin_LIBRARIES})
+  set_target_properties(accel_command_sender_node PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+  install(TARGETS can_to_ros_accel_command_nodelet can_to_ros_vehicle_io
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+  install(TARGETS accel_command_sender_node socketcan_bridge
+    RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(FILES accel_command_nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+endif()
+
+if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(accel_command_sender_rostest test/accel_command_sender.test
+                    test/accel_command_sender_rostest.cpp)
+  target_include_directories(accel_command_sender_rostest PRIVATE
+    ${CATKIN_DEVEL_PREFIX}/include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(accel_command_sender_rostest ${catkin_LIBRARIES})
+  add_dependencies(accel_command_sender_rostest ${PROJECT_NAME}_generate_messages_cpp
+                   accel_command_sender_node can_to_ros_accel_command_nodelet)
+endif()

@@ -54,7 +54,8 @@ for r in f0[:3]:
 check(all(r["bus"] == 0 for r in f0) and all(r["bus"] == 1 for r in f1), "bus index per interface")
 check([r["id"] for r in f1] == [0x180, 0x190], f"vcan1 kernel filter passed only 0x180, 0x190: {[hex(r['id']) for r in f1]}")
 after_up = [r for r in f0 if r["id"] == 0x3BC]
-check(len(after_up) == 1 and after_up[0]["t"] > ev["up"], "frame received after vcan0 went down and came back up")
+check(len(after_up) >= 3 and all(r["t"] > ev["up"] for r in after_up),
+      f"{len(after_up)} of 6 frames received after vcan0 went down and came back up")
 statuses = [r["status"] for r in rx0 if r.get("event") == "status"]
 check(any("down" in s for s in statuses), f"rx status reported the interface down: {statuses}")
 check(statuses and statuses[-1].startswith("receiving"), "rx status back to receiving")

@@ -20,9 +20,9 @@ tail -3 "$out/socketcan_test.log"
 
 # 2. Receive: two buses from one process each, cansend in, interface down/up on vcan0.
 step "rx"
-"$bin/socketcan_bridge" rx --iface vcan0 --bus 0 --duration 9 > "$out/rx0.jsonl" 2> "$out/rx0.err" &
+"$bin/socketcan_bridge" rx --iface vcan0 --bus 0 --duration 11 > "$out/rx0.jsonl" 2> "$out/rx0.err" &
 rx0=$!
-"$bin/socketcan_bridge" rx --iface vcan1 --bus 1 --ids 0x180,0x190 --duration 9 > "$out/rx1.jsonl" 2> "$out/rx1.err" &
+"$bin/socketcan_bridge" rx --iface vcan1 --bus 1 --ids 0x180,0x190 --duration 11 > "$out/rx1.jsonl" 2> "$out/rx1.err" &
 rx1=$!
 sleep 1.5
 {
@@ -39,8 +39,9 @@ sleep 1.5
   sleep 1
   ip link set vcan0 up
   echo "up $(now)"
-  sleep 1.5
-  cansend vcan0 3BC#0000000000000000       # after the interface came back
+  # After the interface came back (the source reopens within its back-off, <= 1 s):
+  # one frame every 0.5 s for 3 s, some of which must arrive.
+  for i in 1 2 3 4 5 6; do sleep 0.5; cansend vcan0 3BC#000000000000000$i; done
   echo "resent $(now)"
 } > "$out/rx_events.txt"
 wait $rx0 $rx1

@@ -22,7 +22,7 @@ struct SocketCanOptions {
   std::vector<uint32_t> id_filter;    // 11-bit ids to receive; empty: every frame
   bool receive_error_frames = true;   // CAN_RAW_ERR_FILTER: all error classes
   double reconnect_min_s = 0.1;       // back-off after a failed open, doubled up to max
-  double reconnect_max_s = 2.0;
+  double reconnect_max_s = 1.0;
 };
 
 // Counters for diagnostics. Monotonic over the life of the object.
