@@ -9,6 +9,7 @@ add_library(can_to_ros_vehicle_io
   src/accel_command_codec.cpp)
 target_include_directories(can_to_ros_vehicle_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(can_to_ros_vehicle_io PUBLIC cxx_std_17)
+target_link_libraries(can_to_ros_vehicle_io PUBLIC can_to_ros_core)
 set_target_properties(can_to_ros_vehicle_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # socketcan_bridge: live bus -> JSON lines (kernel stamps), and a tx mode driving the gate.

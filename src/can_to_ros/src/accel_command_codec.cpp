@@ -1,35 +1,29 @@
-// ACC_CONTROL (0x343) encoding. Fields as the deployed system set them (libpanda's
-// buildACC_CONTROL, 2021): ACCEL_CMD = command / 0.001, ACC_TYPE 1, bits 16-17 set
-// (ALLOW_LONG_PRESS in opendbc's naming), PERMIT_BRAKING / RELEASE_STANDSTILL / MINI_CAR set
-// while in control and cleared otherwise, CANCEL_REQ on request, Toyota checksum in byte 7.
-#include <algorithm>
+// ACC_CONTROL (0x343) through the generated codec (can_to_ros::dbc::AccControl, which computes
+// the Toyota checksum). Fields as the deployed system set them (libpanda's buildACC_CONTROL):
+// ACCEL_CMD = command / 0.001, ACC_TYPE 1, the two bits opendbc names ALLOW_LONG_PRESS set
+// (libpanda's SET_ME_X3), PERMIT_BRAKING / RELEASE_STANDSTILL / MINI_CAR set while in control
+// and cleared otherwise, CANCEL_REQ on request, everything else 0.
 #include <cmath>
 
 #include "can_to_ros/accel_command.h"
+#include "can_to_ros/dbc/codec.h"
 
 namespace can_to_ros {
 
 Frame encodeAccControl(const AccControlCommand& command, uint8_t bus) {
+  dbc::AccControl m;
+  m.accel_cmd = std::isfinite(command.accel_mps2) ? command.accel_mps2 : 0.0;
+  m.acc_type = 1;
+  m.allow_long_press = 3;
+  m.permit_braking = command.actuate;
+  m.release_standstill = command.actuate;
+  m.mini_car = command.actuate;
+  m.cancel_req = command.cancel;
   Frame f;
   f.bus = bus;
-  f.id = kAccControlId;
-  f.dlc = 8;
-  // ACCEL_CMD : 7|16@0- (0.001,0): big-endian signed raw in bytes 0-1.
-  const double a = std::isfinite(command.accel_mps2) ? command.accel_mps2 : 0.0;
-  const long raw_l = std::lround(std::min(std::max(a, -20.0), 20.0) / 0.001);
-  const uint16_t raw = static_cast<uint16_t>(static_cast<int16_t>(raw_l));
-  f.data[0] = static_cast<uint8_t>(raw >> 8);
-  f.data[1] = static_cast<uint8_t>(raw & 0xFF);
-  f.data[2] = 0x03                               // ALLOW_LONG_PRESS : 17|2 = 3 (deployed SET_ME_X3)
-              | (1u << 6)                         // ACC_TYPE : 23|2 = 1
-              | (command.actuate ? (1u << 5) : 0u);  // MINI_CAR : 21|1
-  f.data[3] = (command.cancel ? 1u : 0u)           // CANCEL_REQ : 24|1
-              | (command.actuate ? (1u << 6) : 0u)   // PERMIT_BRAKING : 30|1
-              | (command.actuate ? (1u << 7) : 0u);  // RELEASE_STANDSTILL : 31|1
-  // Toyota checksum (byte 7): len + id bytes + payload bytes 0..6, modulo 256.
-  unsigned sum = f.dlc + (f.id & 0xFF) + (f.id >> 8);
-  for (int i = 0; i < 7; ++i) sum += f.data[i];
-  f.data[7] = static_cast<uint8_t>(sum & 0xFF);
+  f.id = dbc::AccControl::kId;
+  f.dlc = dbc::AccControl::kLength;
+  m.encode(f.data.data());  // the gate has clamped the value well inside the field's range
   return f;
 }
 

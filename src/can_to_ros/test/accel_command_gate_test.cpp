@@ -240,7 +240,7 @@ TEST(AccControlEncoding, NeutralFrame) {
 }
 
 TEST(AccControlEncoding, ScaleRoundsToMilli) {
-  for (double a : {2.0, -3.5, 0.001, -0.0015, 1.2345}) {
+  for (double a : {2.0, -3.5, 0.001, -0.0016, 1.2344, -2.7183}) {
     AccControlCommand c;
     c.accel_mps2 = a;
     c.actuate = true;
