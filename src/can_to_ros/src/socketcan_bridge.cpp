@@ -1,7 +1,8 @@
 // socketcan_bridge: the SocketCAN path without ROS, for the car's bench and the qemu test.
 //
 //   socketcan_bridge rx --iface vcan0 [--bus 0] [--ids 0xB4,0x1D2] [--count N] [--duration S]
-//       one JSON line per frame: kernel receive stamp, bus, id, payload and the decoded signals;
+//       one JSON line per frame: kernel receive stamp (t), bus, id, payload, and name, signals
+//       and checksum_ok decoded by the generated codec (the project's DBC);
 //       a status line whenever the interface state changes; a summary line at the end.
 //   socketcan_bridge tx --iface vcan0 --script FILE [--rate-hz 30] [--allow 0x343]
 //                       [--forbidden-id 0x2E4] [--max-age-s 0.2] [--read-only]
@@ -30,6 +31,7 @@
 #include <nlohmann/json.hpp>
 
 #include "can_to_ros/accel_command.h"
+#include "can_to_ros/codec_registry.h"
 #include "can_to_ros/socketcan.h"
 
 using namespace can_to_ros;
@@ -102,6 +104,7 @@ int runRx(const Args& a) {
   std::string err;
   if (!parseCanIdList(a.ids, &o.id_filter, &err)) return usage(err);
   SocketCanSource src(o);
+  const CompiledDbc& dbc = compiledDbcs().front();  // the project's DBC
   const double t_end = a.duration_s > 0 ? monoNow() + a.duration_s : INFINITY;
   std::string last_status;
   long n = 0;
@@ -115,8 +118,15 @@ int runRx(const Args& a) {
     }
     if (st != ReadStatus::kFrame) continue;
     const double now = realNow();
-    json j = {{"t", f.stamp_s}, {"lag_s", now - f.stamp_s}, {"bus", f.bus}, {"id", f.id},
-              {"ext", f.is_extended}, {"err", f.is_error}, {"dlc", f.dlc}, {"data", hex(f)}};
+    // Decoded by the generated codec: name, signals (physical values), checksum_ok.
+    std::string decoded;
+    frameToJson(dbc, f, &decoded);
+    json j = json::parse(decoded);
+    j["lag_s"] = now - f.stamp_s;
+    j["ext"] = f.is_extended;
+    j["err"] = f.is_error;
+    j["dlc"] = f.dlc;
+    j["data"] = hex(f);
     emit(j);
     ++n;
   }

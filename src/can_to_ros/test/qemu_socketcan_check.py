@@ -45,14 +45,28 @@ rx0 = jsonl("rx0.jsonl")
 rx1 = jsonl("rx1.jsonl")
 f0 = [r for r in rx0 if "id" in r]
 f1 = [r for r in rx1 if "id" in r]
-by_id = {r["id"]: r for r in f0}
-check(0xB4 in by_id and by_id[0xB4]["data"] == "0000000000C81A7E", "SPEED 0xB4 received on vcan0 with its payload")
-check(0x1D2 in by_id and 0x18DAF110 in by_id and by_id[0x18DAF110]["ext"], "PCM_CRUISE and an extended id received")
-for r in f0[:3]:
+by_id = {}
+for r in f0:
+    by_id.setdefault(r["id"], r)
+speed = by_id.get(0xB4, {})
+check(speed.get("data") == "000000000022603E" and speed.get("name") == "SPEED"
+      and abs(speed["signals"]["SPEED"] - 88.0) < 1e-9 and speed.get("checksum_ok") is True,
+      f"SPEED decoded from vcan0: 88.0 km/h, checksum ok ({speed})")
+pcm = by_id.get(0x1D2, {})
+check(pcm.get("name") == "PCM_CRUISE" and pcm["signals"].get("CRUISE_STATE") == 8
+      and pcm["signals"].get("CRUISE_ACTIVE") in (1, True), f"PCM_CRUISE decoded: {pcm.get('signals')}")
+bad = [r for r in f0 if r["id"] == 0xB4 and r["data"].endswith("3F")]
+check(len(bad) == 1 and bad[0].get("checksum_ok") is False, f"wrong checksum reported: {bad}")
+check(0x18DAF110 in by_id and by_id[0x18DAF110]["ext"], "extended id received")
+for r in f0[:4]:
     check(ev["before"] - 0.01 <= r["t"] <= ev["after"] + 0.01,
           f"0x{r['id']:X} kernel stamp {r['t']:.6f} within the cansend window")
 check(all(r["bus"] == 0 for r in f0) and all(r["bus"] == 1 for r in f1), "bus index per interface")
 check([r["id"] for r in f1] == [0x180, 0x190], f"vcan1 kernel filter passed only 0x180, 0x190: {[hex(r['id']) for r in f1]}")
+ta = f1[0] if f1 else {}
+check(ta.get("name") == "TRACK_A_0" and abs(ta["signals"]["LONG_DIST"] - 42.48) < 1e-6
+      and abs(ta["signals"]["LAT_DIST"] + 1.2) < 1e-6 and abs(ta["signals"]["REL_SPEED"] - 1.5) < 1e-6,
+      f"TRACK_A_0 decoded on the radar bus: {ta.get('signals')}")
 after_up = [r for r in f0 if r["id"] == 0x3BC]
 check(len(after_up) >= 3 and all(r["t"] > ev["up"] for r in after_up),
       f"{len(after_up)} of 6 frames received after vcan0 went down and came back up")

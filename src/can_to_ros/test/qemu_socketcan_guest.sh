@@ -27,12 +27,14 @@ rx1=$!
 sleep 1.5
 {
   echo "before $(now)"
-  cansend vcan0 0B4#0000000000C81A7E       # SPEED
-  cansend vcan0 1D2#0000000800000000       # PCM_CRUISE
+  # Payloads encoded with cantools from dbc/rav4_tss2.dbc, Toyota checksum in the last byte.
+  cansend vcan0 0B4#000000000022603E       # SPEED 88.0 km/h
+  cansend vcan0 1D2#300000000000808B       # PCM_CRUISE active, state 8, gas released
+  cansend vcan0 0B4#000000000022603F       # SPEED with a wrong checksum
   cansend vcan0 18DAF110#0102              # extended id
-  cansend vcan1 180#0102030405060708       # TRACK_A_0
+  cansend vcan1 180#002130FC4003C1DA       # TRACK_A_0 42.48 m, -1.2 m, +1.5 m/s, valid
   cansend vcan1 123#DEADBEEF               # not in vcan1's kernel filter
-  cansend vcan1 190#1112131415161718       # TRACK_B_0
+  cansend vcan1 190#00005000000000E9       # TRACK_B_0 score 80
   echo "after $(now)"
   ip link set vcan0 down
   echo "down $(now)"
