@@ -2,9 +2,13 @@
 # their nodelet, the ROS-free socketcan_bridge tool, their tests and the receive benchmark.
 # Included at the end of src/can_to_ros/CMakeLists.txt.
 
-# ROS-free core (Linux SocketCAN + std only).
+# SocketCAN source/sink join the ROS-free core, so that makeFrameSource() (the receiver's
+# factory) has its "socketcan" branch.
+target_sources(can_to_ros_core PRIVATE src/socketcan.cpp src/socketcan_source.cpp)
+target_compile_definitions(can_to_ros_core PUBLIC CAN_TO_ROS_HAVE_SOCKETCAN)
+
+# The ACC_CONTROL gate, allow-list, sender and encoder (ROS-free).
 add_library(can_to_ros_vehicle_io
-  src/socketcan.cpp
   src/accel_command.cpp
   src/accel_command_codec.cpp)
 target_include_directories(can_to_ros_vehicle_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -119,6 +119,16 @@ bool parseCanIdList(const std::string& text, std::vector<uint32_t>* ids, std::st
 
 // ---------------------------------------------------------------- source
 
+void SocketCanSource::setStatus(std::string s) {
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  status_ = std::move(s);
+}
+
+SocketCanSource::Snapshot SocketCanSource::snapshot() const {
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  return Snapshot{fd_ >= 0, status_, counters_};
+}
+
 SocketCanSource::SocketCanSource(SocketCanOptions options) : options_(std::move(options)) {
   status_ = options_.iface + ": not opened yet";
 }
@@ -137,11 +147,14 @@ bool SocketCanSource::tryOpen() {
   std::string why;
   const int fd = openRawSocket(options_.iface, &why);
   if (fd < 0) {
-    ++counters_.open_failures;
+    {
+      std::lock_guard<std::mutex> lock(snapshot_mutex_);
+      ++counters_.open_failures;
+    }
     ++failures_in_row_;
     std::ostringstream s;
     s << options_.iface << ": " << why << " (retrying in " << backoff_s() << " s)";
-    status_ = s.str();
+    setStatus(s.str());
     next_open_mono_s_ = monotonicNow_s() + backoff_s();
     return false;
   }
@@ -169,22 +182,28 @@ bool SocketCanSource::tryOpen() {
   setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof(on));  // accept CAN FD too
   setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on));
   setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof(on));
-  fd_ = fd;
+  {
+    std::lock_guard<std::mutex> lock(snapshot_mutex_);
+    fd_ = fd;
+    ++counters_.opens;
+  }
   failures_in_row_ = 0;
   have_drop_count_ = false;
-  ++counters_.opens;
-  status_ = "receiving on " + options_.iface;
+  setStatus("receiving on " + options_.iface);
   return true;
 }
 
 void SocketCanSource::disconnect(const std::string& why) {
-  if (fd_ >= 0) close(fd_);
-  fd_ = -1;
-  ++counters_.disconnects;
+  {
+    std::lock_guard<std::mutex> lock(snapshot_mutex_);
+    if (fd_ >= 0) close(fd_);
+    fd_ = -1;
+    ++counters_.disconnects;
+  }
   ++failures_in_row_;
   std::ostringstream s;
   s << options_.iface << ": " << why << " (reopening in " << backoff_s() << " s)";
-  status_ = s.str();
+  setStatus(s.str());
   next_open_mono_s_ = monotonicNow_s() + backoff_s();
 }
 
@@ -229,6 +248,7 @@ ReadStatus SocketCanSource::read(Frame* frame, double timeout_s) {
     }
     if (n != static_cast<ssize_t>(CAN_MTU) && n != static_cast<ssize_t>(CANFD_MTU)) continue;
 
+    std::lock_guard<std::mutex> lock(snapshot_mutex_);
     bool stamped = false;
     for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
       if (c->cmsg_level != SOL_SOCKET) continue;

@@ -8,12 +8,12 @@ now() { date +%s.%N; }
 step() { echo "[guest $(date +%T.%N | cut -c1-12)] $*"; }
 
 step "kernel $(uname -r)"
-for i in 0 1 2; do ip link add vcan$i type vcan && ip link set vcan$i up || { echo "vcan$i failed"; exit 1; }; done
+for i in 0 1 2 3; do ip link add vcan$i type vcan && ip link set vcan$i up || { echo "vcan$i failed"; exit 1; }; done
 ip -br link | grep vcan
 
 # 1. The SocketCAN gtests for real (a missing interface is a failure here).
 step "socketcan_test"
-MW_REQUIRE_SOCKETCAN=1 MW_SOCKETCAN_IFACE=vcan2 "$bin/socketcan_test" \
+MW_REQUIRE_SOCKETCAN=1 MW_SOCKETCAN_IFACE=vcan2 MW_SOCKETCAN_IFACE2=vcan3 "$bin/socketcan_test" \
   --gtest_output=xml:"$out/socketcan_test.xml" > "$out/socketcan_test.log" 2>&1
 echo $? > "$out/socketcan_test.rc"
 tail -3 "$out/socketcan_test.log"

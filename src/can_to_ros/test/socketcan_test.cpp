@@ -13,11 +13,13 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 
 #include "can_to_ros/socketcan.h"
+#include "can_to_ros/socketcan_source.h"
 
 using namespace can_to_ros;
 
@@ -26,6 +28,11 @@ namespace {
 std::string testIface() {
   const char* e = std::getenv("MW_SOCKETCAN_IFACE");
   return e ? e : "vcan0";
+}
+// A second interface for the multi-bus test.
+std::string testIface2() {
+  const char* e = std::getenv("MW_SOCKETCAN_IFACE2");
+  return e ? e : "vcan1";
 }
 
 double realtimeNow() {
@@ -53,12 +60,12 @@ std::string unavailableReason() {
   } while (0)
 
 // Writes a raw can_frame with any id bits (error frames included), bypassing our sink.
-void rawSend(uint32_t can_id, std::initializer_list<uint8_t> bytes) {
+void rawSend(uint32_t can_id, std::initializer_list<uint8_t> bytes, const std::string& dev = testIface()) {
   const int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
   ASSERT_GE(fd, 0);
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
-  addr.can_ifindex = static_cast<int>(if_nametoindex(testIface().c_str()));
+  addr.can_ifindex = static_cast<int>(if_nametoindex(dev.c_str()));
   ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
   can_frame cf{};
   cf.can_id = can_id;
@@ -216,6 +223,68 @@ TEST(SocketCan, InterfaceDownAndUpIsSurvived) {
   EXPECT_EQ(f.id, 0x343u);
   EXPECT_GE(src.counters().opens, 2u);
   EXPECT_NE(src.status().find("receiving"), std::string::npos);
+}
+
+TEST(SocketCanFactory, TopicMapIds) {
+  const std::vector<uint32_t> ids = topicMapIds();
+  auto has = [&](uint32_t id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); };
+  EXPECT_TRUE(has(0xB4));   // SPEED -> /car/state
+  EXPECT_TRUE(has(0x1D2));  // PCM_CRUISE -> /car/cruise
+  EXPECT_TRUE(has(0x180));  // TRACK_A_0 -> /car/radar/tracks
+  EXPECT_FALSE(has(0x343)); // ACC_CONTROL is ours to send, not decoded
+}
+
+TEST(SocketCanFactory, MissingInterfaceKeepsTheSourceAndSaysWhy) {
+  FrameSourceParams p;
+  p.source = "socketcan";
+  p.interface = "mwnosuch0,mwnosuch1";
+  std::string error;
+  auto src = makeFrameSource(p, &error);
+  ASSERT_TRUE(src) << error;
+  EXPECT_EQ(src->describe(), "socketcan:mwnosuch0,mwnosuch1");
+  Frame f;
+  EXPECT_EQ(src->read(&f, 0.2), ReadStatus::kTimeout);
+  std::vector<std::pair<std::string, std::string>> kv;
+  std::string problem;
+  ASSERT_TRUE(socketCanDiagnostics(src.get(), &kv, &problem));
+  EXPECT_NE(problem.find("mwnosuch0"), std::string::npos) << problem;
+  EXPECT_NE(problem.find("mwnosuch1"), std::string::npos) << problem;
+  p.interface = "";
+  EXPECT_FALSE(makeFrameSource(p, &error));
+  EXPECT_NE(error.find("interface"), std::string::npos);
+  p.interface = "can0";
+  p.socketcan_id_filter = "0xB4,bogus";
+  EXPECT_FALSE(makeFrameSource(p, &error));
+}
+
+TEST(SocketCanFactory, TwoBusesFromOneSourceWithTopicMapFilter) {
+  REQUIRE_SOCKETCAN();
+  if (if_nametoindex(testIface2().c_str()) == 0) {
+    if (std::getenv("MW_REQUIRE_SOCKETCAN")) FAIL() << "no interface " << testIface2();
+    GTEST_SKIP() << "no interface " << testIface2();
+  }
+  FrameSourceParams p;
+  p.source = "socketcan";
+  p.interface = testIface() + "," + testIface2();
+  p.socketcan_id_filter = "topics";
+  std::string error;
+  auto src = makeFrameSource(p, &error);
+  ASSERT_TRUE(src) << error;
+  Frame f;
+  src->read(&f, 0.05);  // opens both
+  rawSend(0x123, {9}, testIface());        // not in the topic map: filtered in the kernel
+  rawSend(0x0B4, {1, 2, 3, 4, 5, 6, 7, 8}, testIface());
+  rawSend(0x180, {1, 2, 3, 4, 5, 6, 7, 8}, testIface2());
+  std::vector<std::pair<int, uint32_t>> got;
+  while (got.size() < 3 && src->read(&f, 0.3) == ReadStatus::kFrame) got.emplace_back(f.bus, f.id);
+  ASSERT_EQ(got.size(), 2u);
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got[0], std::make_pair(0, 0x0B4u));  // powertrain: first interface, bus 0
+  EXPECT_EQ(got[1], std::make_pair(1, 0x180u));  // radar: second interface, bus 1
+  std::vector<std::pair<std::string, std::string>> kv;
+  std::string problem;
+  ASSERT_TRUE(socketCanDiagnostics(src.get(), &kv, &problem));
+  EXPECT_TRUE(problem.empty()) << problem;
 }
 
 int main(int argc, char** argv) {

@@ -14,6 +14,9 @@ struct FrameSourceParams {
   std::string source;       // "candump" | "csv" | "topic" (| "socketcan")
   std::string file;         // log file for candump/csv ("-": standard input)
   std::string interface;    // SocketCAN interface(s), e.g. "can0" or "can0,can1"
+  // SocketCAN kernel id filter: "" or "none" every frame, "topics" the ids the topic map
+  // decodes, or a list such as "0xB4,0x1D2".
+  std::string socketcan_id_filter;
   size_t queue_capacity = 4096;  // "topic": frames buffered before the oldest is dropped
 };
 

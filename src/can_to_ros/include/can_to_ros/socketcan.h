@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -56,17 +57,28 @@ class SocketCanSource : public FrameSource {
   std::string describe() const override;
 
   bool connected() const { return fd_ >= 0; }
-  // "receiving on can0", "can0: no such interface (retrying every 0.8 s)", "can0 is down", ...
+  int fd() const { return fd_; }  // -1 while disconnected (for polling several sources)
+  // "receiving on can0", "can0: no such interface (retrying in 0.8 s)", "can0: interface is
+  // down ...". status() and counters() are for the reading thread; another thread (diagnostics)
+  // uses snapshot().
   const std::string& status() const { return status_; }
   const SocketCanRxCounters& counters() const { return counters_; }
   const SocketCanOptions& options() const { return options_; }
+  struct Snapshot {
+    bool connected;
+    std::string status;
+    SocketCanRxCounters counters;
+  };
+  Snapshot snapshot() const;
 
  private:
   bool tryOpen();
   void disconnect(const std::string& why);
+  void setStatus(std::string s);
   double backoff_s() const;
 
   SocketCanOptions options_;
+  mutable std::mutex snapshot_mutex_;  // guards status_ and counters_ against snapshot()
   int fd_ = -1;
   std::string status_;
   SocketCanRxCounters counters_;

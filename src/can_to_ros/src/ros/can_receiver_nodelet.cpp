@@ -5,6 +5,7 @@
 //   ~publish_clock  publish /clock from the log stamps (run consumers with use_sim_time)  [false]
 //   ~frame_topic    CanFrame topic of source "topic"                    [/sim/can/frames]
 //   ~interface      SocketCAN interface(s) of source "socketcan"         [can0]
+//   ~socketcan_id_filter  kernel id filter: none | topics | 0xB4,0x1D2,...  [none]
 //   ~powertrain_bus, ~radar_bus  buses to read (-1 any)                 [0, 1]
 //   ~frame_id, ~radar_frame_id  header frame ids                         [base_link, radar]
 //   ~legacy_topics  also publish the deployment's topic names (README)  [false]
@@ -28,6 +29,9 @@
 #include "can_to_ros/frame_source_factory.h"
 #include "can_to_ros/log_sources.h"
 #include "can_to_ros/queue_source.h"
+#ifdef CAN_TO_ROS_HAVE_SOCKETCAN
+#include "can_to_ros/socketcan_source.h"
+#endif
 #include "can_to_ros/replay_pacer.h"
 #include "conversions.h"
 
@@ -49,6 +53,7 @@ class CanReceiverNodelet : public nodelet::Nodelet {
     pnh.param<std::string>("source", sp.source, "candump");
     pnh.param<std::string>("file", sp.file, "");
     pnh.param<std::string>("interface", sp.interface, "can0");
+    pnh.param<std::string>("socketcan_id_filter", sp.socketcan_id_filter, "none");
     pnh.param("rate", rate_, 1.0);
     pnh.param("publish_clock", publish_clock_, false);
     pnh.param<std::string>("frame_id", frame_id_, "base_link");
@@ -203,6 +208,15 @@ class CanReceiverNodelet : public nodelet::Nodelet {
     stat.add("bad_log_lines", bad_lines);
     stat.add("radar_cycles", c.radar_cycles);
     stat.add("queue_dropped", dropped);
+#ifdef CAN_TO_ROS_HAVE_SOCKETCAN
+    // SocketCAN: per-interface status and counters; a bus not receiving is an error.
+    std::vector<std::pair<std::string, std::string>> bus_values;
+    std::string bus_problem;
+    if (socketCanDiagnostics(source_.get(), &bus_values, &bus_problem)) {
+      for (const auto& kv : bus_values) stat.add(kv.first, kv.second);
+      if (!bus_problem.empty()) stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, bus_problem);
+    }
+#endif
   }
 
   std::unique_ptr<FrameSource> source_;
