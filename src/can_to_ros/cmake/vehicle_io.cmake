@@ -84,3 +84,11 @@ if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
   add_dependencies(accel_command_sender_rostest ${PROJECT_NAME}_generate_messages_cpp
                    accel_command_sender_node can_to_ros_accel_command_nodelet)
 endif()
+
+if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
+  # launch/vehicle.launch (repository root) wired up: nodelets load, missing interfaces reported.
+  add_rostest(test/socketcan_vehicle_launch.test)
+  add_rostest(test/socketcan_vehicle_launch.test ARGS read_only:=true)
+  catkin_install_python(PROGRAMS test/socketcan_vehicle_launch_test.py
+                        DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
