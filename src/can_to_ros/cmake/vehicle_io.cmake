@@ -92,3 +92,15 @@ if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
   catkin_install_python(PROGRAMS test/socketcan_vehicle_launch_test.py
                         DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
+
+if(NOT MW_SANITIZE)
+  # Receive-path benchmark (built, not run by ctest): test/qemu_socketcan_bench.sh runs it in
+  # the qemu guest at 10,000 frames/s; see README_vehicle_io.md.
+  add_executable(socketcan_bench src/socketcan_bench.cpp)
+  target_include_directories(socketcan_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+    ${CATKIN_DEVEL_PREFIX}/include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(socketcan_bench can_to_ros_core ${catkin_LIBRARIES})
+  add_dependencies(socketcan_bench ${PROJECT_NAME}_generate_messages_cpp)
+  set_target_properties(socketcan_bench PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()

@@ -8,7 +8,7 @@
 # The guest writes its logs to a writable 9p share; test/qemu_socketcan_check.py checks them
 # here on the host (Python under TCG is too slow).
 #
-# usage: qemu_socketcan_test.sh <bin_dir> <work_dir> <cache_dir>
+# usage: qemu_socketcan_test.sh <bin_dir> <work_dir> <cache_dir> [<guest script>]
 #   bin_dir: devel/lib/can_to_ros (socketcan_bridge, socketcan_test)
 #   cache_dir: where Debian's kernel and busybox-static .debs are fetched once (apt-get download)
 # Exit 77 (CTest SKIP_RETURN_CODE) only when qemu cannot run at all.
@@ -18,6 +18,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 bin_dir="$(cd "$1" && pwd)"
 work="$2"
 cache="$3"
+guest_script="${4:-qemu_socketcan_guest.sh}"  # qemu_socketcan_bench.sh uses its own
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin:$PATH
 
 skip() { echo "SKIPPED: $*" >&2; exit "$SKIP"; }
@@ -25,7 +26,7 @@ fail() { echo "FAILED: $*" >&2; exit 1; }
 
 command -v qemu-system-x86_64 >/dev/null || skip "qemu-system-x86_64 is not installed (apt package qemu-system-x86)"
 for tool in cpio gzip dpkg-deb; do command -v "$tool" >/dev/null || skip "$tool is not installed"; done
-for b in socketcan_bridge socketcan_test; do
+for b in socketcan_bridge socketcan_test socketcan_bench; do
   [ -x "$bin_dir/$b" ] || fail "$bin_dir/$b not built"
 done
 for tool in cansend candump ip; do command -v "$tool" >/dev/null || fail "$tool missing (can-utils, iproute2)"; done
@@ -69,7 +70,7 @@ if mount -t 9p -o trans=virtio,version=9p2000.L,ro hostroot /host &&
    mount -t 9p -o trans=virtio,version=9p2000.L out /host$out_dir; then
   mount -t proc proc /host/proc; mount -t sysfs sys /host/sys; mount -t devtmpfs dev /host/dev
   mount -t tmpfs run /host/run
-  chroot /host /bin/bash $here/qemu_socketcan_guest.sh $bin_dir $here $out_dir \
+  chroot /host /bin/bash $here/$guest_script $bin_dir $here $out_dir \
     > /host$out_dir/guest.log 2>&1
   echo "guest script exit \$?" > /host$out_dir/guest.rc
   sync
@@ -85,7 +86,7 @@ chmod +x "$work/initramfs/init"
 #    cansend/candump run side by side.
 echo "qemu test: booting $kver under qemu (tcg)" >&2
 start=$(date +%s)
-timeout 200 qemu-system-x86_64 -accel tcg -smp 2 -m 1024 -nographic -no-reboot \
+timeout "${MW_QEMU_TIMEOUT:-200}" qemu-system-x86_64 -accel "${MW_QEMU_ACCEL:-tcg}" -smp 2 -m 1024 -nographic -no-reboot \
   -kernel "$vmlinuz" -initrd "$work/initramfs.gz" \
   -append "console=ttyS0 quiet loglevel=3 panic=-1" \
   -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
@@ -97,11 +98,13 @@ timeout 200 qemu-system-x86_64 -accel tcg -smp 2 -m 1024 -nographic -no-reboot \
        ! grep -q 'Linux version' "$work/console.log"; then
       skip "qemu cannot run here (exit $rc): $(grep -iE 'could not|failed to|not supported' "$work/console.log" | head -1)"
     fi
-    fail "qemu exited with $rc (timeout is 200 s); console log: $work/console.log"
+    fail "qemu exited with $rc (timeout ${MW_QEMU_TIMEOUT:-200} s); console log: $work/console.log"
   }
 echo "qemu test: guest done in $(( $(date +%s) - start )) s" >&2
 [ -s "$out_dir/guest.rc" ] || { tail -40 "$work/console.log" >&2; fail "guest did not run the test script"; }
 cat "$out_dir/guest.log" >&2
 
 # 4. Check what the guest recorded.
-/usr/bin/python3 "$here/qemu_socketcan_check.py" "$out_dir"
+if [ "$guest_script" = qemu_socketcan_guest.sh ]; then
+  /usr/bin/python3 "$here/qemu_socketcan_check.py" "$out_dir"
+fi

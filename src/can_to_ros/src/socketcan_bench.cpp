@@ -1,0 +1,303 @@
+// socketcan_bench: the receive path at a given bus load (not a test; see README_vehicle_io.md).
+//
+//   socketcan_bench bus --iface vcan0 [--rate 10000] [--seconds 10]
+//       A generator thread writes a RAV4-like mix of frames (valid checksums, powertrain and
+//       radar ids) onto the interface at --rate frames/s. The measured thread runs what the
+//       receiver nodelet does per frame: SocketCanSource::read (recvmsg + kernel stamp),
+//       VehicleStateAssembler::onFrame (generated codec), the can_to_ros messages built
+//       (car/can/rx for every frame, the typed ones when due) and serialized as roscpp does for
+//       a subscriber. Reports its CPU share of one core (getrusage RUSAGE_THREAD over wall time)
+//       and the latency from the kernel receive stamp to the serialized message (p50/p99/max).
+//       Needs SocketCAN (runs in the qemu guest: test/qemu_socketcan_bench.sh).
+//   socketcan_bench reference [--frames 200000]
+//       The same per-frame work from memory (no socket): ns per frame. Run on the host and in
+//       the guest in the same session, the ratio is the emulation's slowdown for this code.
+//   socketcan_bench syscall-reference [--frames 200000]
+//       poll + recvmsg with SO_TIMESTAMPNS on a UNIX datagram socketpair: the cost of the
+//       receive system calls on a kernel without AF_CAN (a stand-in, not SocketCAN itself).
+// Output: one JSON object on stdout.
+#include <poll.h>
+#include <pthread.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <ros/serialization.h>
+
+#include "ros/conversions.h"  // the receiver nodelet's message conversions
+#include "can_to_ros/dbc/codec.h"
+#include "can_to_ros/socketcan.h"
+#include "can_to_ros/vehicle_state_assembler.h"
+
+using namespace can_to_ros;
+
+namespace {
+
+double realNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+double monoNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+double threadCpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_THREAD, &u);
+  return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
+}
+
+template <class M>
+void encodeInto(const M& m, std::vector<Frame>* out, uint8_t bus) {
+  Frame f;
+  f.id = M::kId;
+  f.dlc = M::kLength;
+  f.bus = bus;
+  m.encode(f.data.data());
+  out->push_back(f);
+}
+
+// One 10 ms slice of a RAV4-like bus: powertrain messages, the 16+16 radar tracks, and a few
+// ids the DBC does not know (they are received and published on car/can/rx too).
+std::vector<Frame> busMix() {
+  std::vector<Frame> v;
+  dbc::Speed speed;
+  speed.speed = 88.0;
+  encodeInto(speed, &v, 0);
+  dbc::WheelSpeeds ws;
+  ws.wheel_speed_fl = ws.wheel_speed_fr = ws.wheel_speed_rl = ws.wheel_speed_rr = 88.0;
+  encodeInto(ws, &v, 0);
+  dbc::PcmCruise pc;
+  pc.cruise_active = true;
+  pc.cruise_state = 8;
+  pc.gas_released = true;
+  encodeInto(pc, &v, 0);
+  dbc::PcmCruise2 pc2;
+  pc2.main_on = true;
+  pc2.set_speed = 100;
+  encodeInto(pc2, &v, 0);
+  dbc::GearPacket gp;
+  encodeInto(gp, &v, 0);
+  dbc::DsuCruise dsu;
+  dsu.lead_distance = 40;
+  encodeInto(dsu, &v, 0);
+  for (int i = 0; i < 16; ++i) {
+    Frame a;
+    a.id = 0x180 + i;
+    a.dlc = 8;
+    a.bus = 1;
+    a.data = {0x00, 0x21, 0x30, 0xFC, 0x40, 0x03, 0xC1, 0x00};
+    a.data[7] = codec::toyotaChecksum(a.id, a.data.data(), 8);
+    v.push_back(a);
+    Frame b;
+    b.id = 0x190 + i;
+    b.dlc = 8;
+    b.bus = 1;
+    b.data = {0x00, 0x00, 0x50, 0, 0, 0, 0, 0};
+    b.data[7] = codec::toyotaChecksum(b.id, b.data.data(), 8);
+    v.push_back(b);
+  }
+  for (uint32_t id : {0x2C1u, 0x3B7u, 0x24u, 0x25u}) {
+    Frame u;
+    u.id = id;
+    u.dlc = 8;
+    v.push_back(u);
+  }
+  return v;
+}
+
+// What the receiver does per frame after read(): assemble, build, serialize.
+struct Pipeline {
+  VehicleStateAssembler assembler{VehicleStateAssembler::Config{-1, -1}};
+  uint64_t bytes = 0, typed = 0;
+  template <class M>
+  void serialize(const M& m) {
+    ros::SerializedMessage s = ros::serialization::serializeMessage(m);
+    bytes += s.num_bytes;
+  }
+  void run(const Frame& f) {
+    const uint32_t publish = assembler.onFrame(f);
+    serialize(toMsg(f));
+    namespace t = dbc::topics;
+    if (publish & t::kVehicleState) serialize(toMsg(assembler.vehicleState(), "base_link")), ++typed;
+    if (publish & t::kCruise) serialize(toMsg(assembler.cruiseState(), "base_link")), ++typed;
+    if (publish & t::kLead) serialize(toMsg(assembler.leadVehicle(), "base_link")), ++typed;
+    if (publish & t::kRadarTracks) serialize(toMsg(assembler.radarCycle(), "radar")), ++typed;
+  }
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
+}
+
+std::string arg(int argc, char** argv, const char* key, const char* dflt) {
+  for (int i = 2; i + 1 < argc; ++i)
+    if (std::strcmp(argv[i], key) == 0) return argv[i + 1];
+  return dflt;
+}
+
+int runReference(long frames) {
+  const std::vector<Frame> mix = busMix();
+  Pipeline p;
+  const double c0 = threadCpu_s();
+  for (long i = 0; i < frames; ++i) {
+    Frame f = mix[i % mix.size()];
+    f.stamp_s = 1.0 + i * 1e-4;
+    p.run(f);
+  }
+  const double cpu = threadCpu_s() - c0;
+  std::printf("{\"mode\":\"reference\",\"frames\":%ld,\"cpu_ns_per_frame\":%.1f,\"typed_messages\":%llu}\n",
+              frames, 1e9 * cpu / frames, (unsigned long long)p.typed);
+  return 0;
+}
+
+int runSyscallReference(long frames) {
+  int sv[2];
+  if (socketpair(AF_UNIX, SOCK_DGRAM, 0, sv) != 0) return 1;
+  const int on = 1;
+  setsockopt(sv[1], SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on));
+  std::atomic<bool> done{false};
+  std::thread writer([&] {
+    can_frame cf{};
+    for (long i = 0; i < frames; ++i) {
+      while (write(sv[0], &cf, sizeof(cf)) < 0) usleep(10);
+    }
+    done = true;
+  });
+  const double c0 = threadCpu_s();
+  long got = 0;
+  while (got < frames) {
+    pollfd pf{sv[1], POLLIN, 0};
+    poll(&pf, 1, 100);
+    can_frame cf{};
+    iovec iov{&cf, sizeof(cf)};
+    alignas(cmsghdr) char control[128];
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof(control);
+    if (recvmsg(sv[1], &msg, MSG_DONTWAIT) > 0) ++got;
+  }
+  const double cpu = threadCpu_s() - c0;
+  writer.join();
+  std::printf("{\"mode\":\"syscall-reference\",\"frames\":%ld,\"cpu_ns_per_frame\":%.1f}\n", frames,
+              1e9 * cpu / frames);
+  return 0;
+}
+
+int runBus(const std::string& iface, double rate, double seconds) {
+  SocketCanOptions o;
+  o.iface = iface;
+  SocketCanSource src(o);
+  Frame f;
+  src.read(&f, 0.1);
+  if (!src.connected()) {
+    std::fprintf(stderr, "socketcan_bench: %s\n", src.status().c_str());
+    return 1;
+  }
+  const std::vector<Frame> mix = busMix();
+  std::atomic<bool> stop{false};
+  std::atomic<uint64_t> sent{0}, send_fail{0};
+  std::thread gen([&] {
+    const int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+    sockaddr_can addr{};
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = static_cast<int>(if_nametoindex(iface.c_str()));
+    bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr));
+    setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0);
+    // 1 ms ticks, rate/1000 frames each (10 per tick at 10,000 frames/s).
+    const double per_tick = rate / 1000.0;
+    double owed = 0;
+    size_t k = 0;
+    timespec wake{};
+    clock_gettime(CLOCK_MONOTONIC, &wake);
+    while (!stop) {
+      owed += per_tick;
+      while (owed >= 1.0) {
+        const Frame& m = mix[k++ % mix.size()];
+        can_frame cf{};
+        cf.can_id = m.id;
+        cf.can_dlc = m.dlc;
+        std::memcpy(cf.data, m.data.data(), 8);
+        if (write(fd, &cf, sizeof(cf)) == sizeof(cf)) ++sent;
+        else ++send_fail;
+        owed -= 1.0;
+      }
+      wake.tv_nsec += 1000000;
+      if (wake.tv_nsec >= 1000000000L) wake.tv_nsec -= 1000000000L, ++wake.tv_sec;
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
+    }
+    close(fd);
+  });
+
+  Pipeline p;
+  std::vector<double> latency_s;
+  latency_s.reserve(static_cast<size_t>(rate * seconds * 1.2));
+  // 1 s warm-up, then the measured window.
+  const double t_start = monoNow();
+  while (monoNow() - t_start < 1.0) {
+    if (src.read(&f, 0.1) == ReadStatus::kFrame) p.run(f);
+  }
+  const uint64_t frames0 = src.counters().frames, sent0 = sent;
+  const double c0 = threadCpu_s(), w0 = monoNow();
+  while (monoNow() - w0 < seconds) {
+    if (src.read(&f, 0.1) != ReadStatus::kFrame) continue;
+    p.run(f);
+    latency_s.push_back(realNow() - f.stamp_s);
+  }
+  const double cpu = threadCpu_s() - c0, wall = monoNow() - w0;
+  const uint64_t frames = src.counters().frames - frames0, gen_sent = sent - sent0;
+  stop = true;
+  gen.join();
+  std::printf(
+      "{\"mode\":\"bus\",\"iface\":\"%s\",\"target_rate\":%.0f,\"seconds\":%.2f,"
+      "\"generated_per_s\":%.0f,\"received_per_s\":%.0f,\"kernel_drops\":%llu,"
+      "\"send_failures\":%llu,\"cpu_share_of_one_core\":%.4f,\"cpu_ns_per_frame\":%.1f,"
+      "\"latency_p50_ms\":%.4f,\"latency_p99_ms\":%.4f,\"latency_max_ms\":%.4f,"
+      "\"typed_messages\":%llu,\"serialized_bytes\":%llu}\n",
+      iface.c_str(), rate, wall, gen_sent / wall, frames / wall,
+      (unsigned long long)src.counters().kernel_drops, (unsigned long long)send_fail.load(),
+      cpu / wall, 1e9 * cpu / std::max<uint64_t>(frames, 1), 1e3 * percentile(latency_s, 0.5),
+      1e3 * percentile(latency_s, 0.99), 1e3 * percentile(latency_s, 1.0),
+      (unsigned long long)p.typed, (unsigned long long)p.bytes);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: socketcan_bench bus --iface IF [--rate 10000] [--seconds 10]\n"
+                         "       socketcan_bench reference [--frames N]\n"
+                         "       socketcan_bench syscall-reference [--frames N]\n");
+    return 2;
+  }
+  const std::string mode = argv[1];
+  if (mode == "reference") return runReference(std::atol(arg(argc, argv, "--frames", "200000").c_str()));
+  if (mode == "syscall-reference")
+    return runSyscallReference(std::atol(arg(argc, argv, "--frames", "200000").c_str()));
+  if (mode == "bus")
+    return runBus(arg(argc, argv, "--iface", "vcan0"), std::atof(arg(argc, argv, "--rate", "10000").c_str()),
+                  std::atof(arg(argc, argv, "--seconds", "10").c_str()));
+  std::fprintf(stderr, "socketcan_bench: unknown mode %s\n", mode.c_str());
+  return 2;
+}
