@@ -37,7 +37,7 @@ check(rc == "0", f"socketcan_test passed in the guest (rc {rc})")
 suite = ET.parse(out / "socketcan_test.xml").getroot()
 skipped = [c.get("name") for c in suite.iter("testcase") if c.find("skipped") is not None]
 ran = [c.get("name") for c in suite.iter("testcase")]
-check(len(ran) >= 10 and not skipped, f"all {len(ran)} SocketCAN gtests ran, none skipped ({skipped})")
+check(len(ran) >= 11 and not skipped, f"all {len(ran)} SocketCAN gtests ran, none skipped ({skipped})")
 
 # 2. receive
 ev = events("rx_events.txt")

@@ -50,7 +50,7 @@ moddir="$cache/root/lib/modules/$kver/kernel"
 rm -rf "$work" && mkdir -p "$work/initramfs/bin" "$work/initramfs/lib/modules" "$work/out"
 cp "$cache/root/bin/busybox" "$work/initramfs/bin/busybox"
 for m in can-dev vcan can can-raw virtio_ring virtio virtio_pci_modern_dev virtio_pci_legacy_dev \
-         virtio_pci 9pnet 9pnet_virtio netfs fscache 9p; do
+         virtio_pci 9pnet 9pnet_virtio netfs fscache 9p sch_tbf; do
   f=$(find "$moddir" -name "$m.ko" -o -name "$m.ko.xz" | head -1)
   [ -n "$f" ] || fail "module $m not found in $kver"
   cp "$f" "$work/initramfs/lib/modules/"
@@ -63,7 +63,7 @@ export PATH=/bin
 mkdir -p /proc /sys /dev /host
 mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev
 for m in virtio_ring virtio virtio_pci_modern_dev virtio_pci_legacy_dev virtio_pci 9pnet \
-         9pnet_virtio netfs fscache 9p can-dev vcan can can-raw; do
+         9pnet_virtio netfs fscache 9p can-dev vcan can can-raw sch_tbf; do
   insmod /lib/modules/\$m.ko 2>/dev/null
 done
 if mount -t 9p -o trans=virtio,version=9p2000.L,ro hostroot /host &&

@@ -225,6 +225,35 @@ TEST(SocketCan, InterfaceDownAndUpIsSurvived) {
   EXPECT_NE(src.status().find("receiving"), std::string::npos);
 }
 
+TEST(SocketCan, SinkCountsEnobufsAndKeepsGoing) {
+  REQUIRE_SOCKETCAN();
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for tc";
+  const std::string dev = testIface();
+  // A token-bucket qdisc far slower than we send: the kernel drops what does not fit and
+  // write() reports ENOBUFS, as a full controller queue on the car does.
+  if (std::system(("tc qdisc add dev " + dev + " root tbf rate 8kbit burst 64 limit 64 2>/dev/null").c_str()) != 0) {
+    if (std::getenv("MW_REQUIRE_SOCKETCAN")) FAIL() << "cannot add a tbf qdisc to " << dev;
+    GTEST_SKIP() << "no tc / sch_tbf";
+  }
+  SocketCanSink sink(opts());
+  Frame out;
+  out.id = 0x343;
+  out.dlc = 8;
+  int ok = 0;
+  for (int i = 0; i < 200; ++i) ok += sink.send(out) ? 1 : 0;
+  const SocketCanTxCounters c = sink.counters();
+  std::system(("tc qdisc del dev " + dev + " root").c_str());
+  EXPECT_GT(c.enobufs, 0u);
+  EXPECT_GT(ok, 0);
+  EXPECT_EQ(c.sent + c.enobufs, 200u);
+  EXPECT_EQ(c.other_errors, 0u);
+  EXPECT_TRUE(sink.connected());  // a full queue is not a reason to reconnect
+  EXPECT_NE(sink.status().find("ENOBUFS"), std::string::npos) << sink.status();
+  usleep(200 * 1000);
+  EXPECT_TRUE(sink.send(out)) << sink.status();
+  EXPECT_NE(sink.status().find("transmitting"), std::string::npos);
+}
+
 TEST(SocketCanFactory, TopicMapIds) {
   const std::vector<uint32_t> ids = topicMapIds();
   auto has = [&](uint32_t id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); };
