@@ -89,6 +89,8 @@ for line in (out / "candump_tx.log").read_text().splitlines():
         continue
     t = float(parts[0].strip("()"))
     can_id, data = parts[2].split("#")
+    if int(can_id, 16) == 0x7FF:  # the guest's readiness sentinel, sent before the sender starts
+        continue
     dump.append((t, int(can_id, 16), bytes.fromhex(data)))
 ids = {d[1] for d in dump}
 check(ids == {0x343}, f"only ACC_CONTROL 0x343 on the bus: {sorted(hex(i) for i in ids)}")
@@ -139,7 +141,7 @@ check(len(resumed) > 30, f"{len(resumed)} frames on the bus after the interface 
 # 4. read-only
 ro = jsonl("tx_ro.jsonl")
 ro_ticks = [r for r in ro if "reason" in r]
-ro_dump = [l for l in (out / "candump_ro.log").read_text().splitlines() if l.strip()]
+ro_dump = [l for l in (out / "candump_ro.log").read_text().splitlines() if l.strip() and " 7FF#" not in l]
 check(len(ro_ticks) > 40 and all(r["reason"] == "read_only" and not r["sent"] for r in ro_ticks),
       f"read-only: {len(ro_ticks)} ticks, none transmitted")
 check(not ro_dump, f"read-only: nothing on the bus ({len(ro_dump)} frames)")

@@ -5,6 +5,10 @@ set -u
 bin="$1"; tdir="$2"; out="$3"
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin
 now() { date +%s.%N; }
+# Waits (up to 20 s) until file $1 contains $2: the listener is up before anything is sent.
+wait_for() { for _ in $(seq 100); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.2; done; echo "timeout waiting for $2 in $1"; return 1; }
+# candump has no ready signal: send a sentinel 0x7FF until it shows up in the log.
+wait_candump() { for _ in $(seq 50); do cansend vcan0 7FF#00; sleep 0.2; grep -q ' 7FF#' "$1" && return 0; done; return 1; }
 step() { echo "[guest $(date +%T.%N | cut -c1-12)] $*"; }
 
 step "kernel $(uname -r)"
@@ -20,11 +24,11 @@ tail -3 "$out/socketcan_test.log"
 
 # 2. Receive: two buses from one process each, cansend in, interface down/up on vcan0.
 step "rx"
-"$bin/socketcan_bridge" rx --iface vcan0 --bus 0 --duration 11 > "$out/rx0.jsonl" 2> "$out/rx0.err" &
+"$bin/socketcan_bridge" rx --iface vcan0 --bus 0 --duration 60 > "$out/rx0.jsonl" 2> "$out/rx0.err" &
 rx0=$!
-"$bin/socketcan_bridge" rx --iface vcan1 --bus 1 --ids 0x180,0x190 --duration 11 > "$out/rx1.jsonl" 2> "$out/rx1.err" &
+"$bin/socketcan_bridge" rx --iface vcan1 --bus 1 --ids 0x180,0x190 --duration 60 > "$out/rx1.jsonl" 2> "$out/rx1.err" &
 rx1=$!
-sleep 1.5
+wait_for "$out/rx0.jsonl" '"receiving on vcan0"' && wait_for "$out/rx1.jsonl" '"receiving on vcan1"'
 {
   echo "before $(now)"
   # Payloads encoded with cantools from dbc/rav4_tss2.dbc, Toyota checksum in the last byte.
@@ -46,6 +50,8 @@ sleep 1.5
   for i in 1 2 3 4 5 6; do sleep 0.5; cansend vcan0 3BC#000000000000000$i; done
   echo "resent $(now)"
 } > "$out/rx_events.txt"
+sleep 0.5
+kill -TERM $rx0 $rx1   # the bridges stop cleanly and print their summaries
 wait $rx0 $rx1
 step "rx done"
 
@@ -54,7 +60,7 @@ step "rx done"
 step "tx"
 candump -D -L vcan0 > "$out/candump_tx.log" 2> "$out/candump_tx.err" &
 cd=$!
-sleep 0.5
+wait_candump "$out/candump_tx.log" || echo "candump not ready"
 (sleep 3.4; echo "down $(now)"; ip link set vcan0 down; sleep 0.3; ip link set vcan0 up; echo "up $(now)") \
   > "$out/tx_events.txt" &
 flap=$!
@@ -69,7 +75,7 @@ kill $cd; wait $cd 2>/dev/null
 step "read-only"
 candump -D -L vcan0 > "$out/candump_ro.log" 2>/dev/null &
 cd=$!
-sleep 0.3
+wait_candump "$out/candump_ro.log" || echo "candump not ready"
 printf '0 cruise 1\n0 accel 1.0\n2.0 end\n' > /run/ro.script
 "$bin/socketcan_bridge" tx --iface vcan0 --script /run/ro.script --read-only > "$out/tx_ro.jsonl" 2> "$out/tx_ro.err"
 sleep 0.3
