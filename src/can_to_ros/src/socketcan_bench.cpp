@@ -12,6 +12,14 @@
 //   socketcan_bench reference [--frames 200000]
 //       The same per-frame work from memory (no socket): ns per frame. Run on the host and in
 //       the guest in the same session, the ratio is the emulation's slowdown for this code.
+//   socketcan_bench publish [--rate 10000] [--seconds 10] [--wait-for rx|state]  (ROS master)
+//   socketcan_bench subscribe [--seconds 15] [--topic rx|state]                 (ROS master)
+//       The host half of the path, with real roscpp publishing: frames made in memory at --rate
+//       (stamped with CLOCK_REALTIME when made, standing in for the kernel stamp), assembled and
+//       published as the receiver does (car/can/rx for every frame + typed topics) to a
+//       subscriber in another process over TCP (--wait-for/--topic rx: a recorder of every
+//       frame; state: a controller on car/state only). publish reports the process's CPU share (all
+//       its threads, roscpp's included); subscribe reports stamp -> received latency.
 //   socketcan_bench syscall-reference [--frames 200000]
 //       poll + recvmsg with SO_TIMESTAMPNS on a UNIX datagram socketpair: the cost of the
 //       receive system calls on a kernel without AF_CAN (a stand-in, not SocketCAN itself).
@@ -36,6 +44,7 @@
 #include <thread>
 #include <vector>
 
+#include <ros/ros.h>
 #include <ros/serialization.h>
 
 #include "ros/conversions.h"  // the receiver nodelet's message conversions
@@ -122,23 +131,36 @@ std::vector<Frame> busMix() {
   return v;
 }
 
-// What the receiver does per frame after read(): assemble, build, serialize.
+// What the receiver does per frame after read(): assemble, build, then serialize (no master)
+// or publish (with real publishers).
+struct Publishers {
+  ros::Publisher rx, state, cruise, lead, tracks;
+};
 struct Pipeline {
   VehicleStateAssembler assembler{VehicleStateAssembler::Config{-1, -1}};
   uint64_t bytes = 0, typed = 0;
+  Publishers* pubs = nullptr;
   template <class M>
-  void serialize(const M& m) {
+  void serialize(const M& m, ros::Publisher* pub = nullptr) {
+    if (pubs != nullptr) {
+      pub->publish(m);
+      return;
+    }
     ros::SerializedMessage s = ros::serialization::serializeMessage(m);
     bytes += s.num_bytes;
   }
   void run(const Frame& f) {
     const uint32_t publish = assembler.onFrame(f);
-    serialize(toMsg(f));
+    serialize(toMsg(f), pubs ? &pubs->rx : nullptr);
     namespace t = dbc::topics;
-    if (publish & t::kVehicleState) serialize(toMsg(assembler.vehicleState(), "base_link")), ++typed;
-    if (publish & t::kCruise) serialize(toMsg(assembler.cruiseState(), "base_link")), ++typed;
-    if (publish & t::kLead) serialize(toMsg(assembler.leadVehicle(), "base_link")), ++typed;
-    if (publish & t::kRadarTracks) serialize(toMsg(assembler.radarCycle(), "radar")), ++typed;
+    if (publish & t::kVehicleState)
+      serialize(toMsg(assembler.vehicleState(), "base_link"), pubs ? &pubs->state : nullptr), ++typed;
+    if (publish & t::kCruise)
+      serialize(toMsg(assembler.cruiseState(), "base_link"), pubs ? &pubs->cruise : nullptr), ++typed;
+    if (publish & t::kLead)
+      serialize(toMsg(assembler.leadVehicle(), "base_link"), pubs ? &pubs->lead : nullptr), ++typed;
+    if (publish & t::kRadarTracks)
+      serialize(toMsg(assembler.radarCycle(), "radar"), pubs ? &pubs->tracks : nullptr), ++typed;
   }
 };
 
@@ -282,6 +304,100 @@ int runBus(const std::string& iface, double rate, double seconds) {
   return 0;
 }
 
+double processCpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
+}
+
+int runPublish(int argc, char** argv, double rate, double seconds) {
+  ros::init(argc, argv, "socketcan_bench_publish", ros::init_options::NoSigintHandler);
+  ros::NodeHandle nh;
+  Publishers pubs;
+  pubs.rx = nh.advertise<CanFrame>("bench/car/can/rx", 2000);
+  pubs.state = nh.advertise<VehicleState>("bench/car/state", 20);
+  pubs.cruise = nh.advertise<CruiseState>("bench/car/cruise", 20);
+  pubs.lead = nh.advertise<LeadVehicle>("bench/car/lead", 20);
+  pubs.tracks = nh.advertise<RadarTracks>("bench/car/radar/tracks", 20);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  // Wait for the subscriber (on rx: recording every frame; on state: a controller).
+  const std::string wait_for = arg(argc, argv, "--wait-for", "rx");
+  ros::Publisher* waited = wait_for == "state" ? &pubs.state : &pubs.rx;
+  const double give_up = monoNow() + 20;
+  while (waited->getNumSubscribers() == 0 && monoNow() < give_up) usleep(50000);
+  if (waited->getNumSubscribers() == 0) {
+    std::fprintf(stderr, "socketcan_bench publish: no subscriber on %s\n", waited->getTopic().c_str());
+    return 1;
+  }
+  usleep(500000);
+  const std::vector<Frame> mix = busMix();
+  Pipeline p;
+  p.pubs = &pubs;
+  const double per_tick = rate / 1000.0;
+  double owed = 0;
+  size_t k = 0;
+  uint64_t frames = 0;
+  timespec wake{};
+  clock_gettime(CLOCK_MONOTONIC, &wake);
+  const double c0 = processCpu_s(), w0 = monoNow();
+  while (monoNow() - w0 < seconds) {
+    owed += per_tick;
+    while (owed >= 1.0) {
+      Frame f = mix[k++ % mix.size()];
+      f.stamp_s = realNow();  // stands in for the kernel receive stamp
+      p.run(f);
+      ++frames;
+      owed -= 1.0;
+    }
+    wake.tv_nsec += 1000000;
+    if (wake.tv_nsec >= 1000000000L) wake.tv_nsec -= 1000000000L, ++wake.tv_sec;
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
+  }
+  const double cpu = processCpu_s() - c0, wall = monoNow() - w0;
+  std::printf("{\"mode\":\"publish\",\"subscribed\":\"%s\",\"frames_per_s\":%.0f,\"seconds\":%.2f,"
+              "\"process_cpu_share_of_one_core\":%.4f,\"cpu_ns_per_frame\":%.1f,\"typed_messages\":%llu}\n",
+              waited->getTopic().c_str(), frames / wall, wall, cpu / wall, 1e9 * cpu / std::max<uint64_t>(frames, 1),
+              (unsigned long long)p.typed);
+  std::fflush(stdout);
+  usleep(500000);
+  ros::shutdown();
+  return 0;
+}
+
+int runSubscribe(int argc, char** argv, double seconds) {
+  ros::init(argc, argv, "socketcan_bench_subscribe", ros::init_options::NoSigintHandler);
+  ros::NodeHandle nh;
+  std::vector<double> latency_s;
+  latency_s.reserve(200000);
+  double first = 0;
+  auto record = [&](const ros::Time& stamp) {
+    const double now = realNow();
+    if (first == 0) first = monoNow();
+    if (monoNow() - first > 0.5) latency_s.push_back(now - stamp.toSec());
+  };
+  ros::Subscriber sub;
+  if (arg(argc, argv, "--topic", "rx") == "state") {
+    sub = nh.subscribe<VehicleState>("bench/car/state", 100,
+        [&](const VehicleState::ConstPtr& m) { record(m->header.stamp); },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  } else {
+    sub = nh.subscribe<CanFrame>("bench/car/can/rx", 2000,
+        [&](const CanFrame::ConstPtr& m) { record(m->header.stamp); },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  }
+  ros::AsyncSpinner spinner(1);  // callbacks as soon as they arrive (no polling delay)
+  spinner.start();
+  const double end = monoNow() + seconds;
+  while (ros::ok() && monoNow() < end) usleep(100000);
+  spinner.stop();
+  std::printf("{\"mode\":\"subscribe\",\"messages\":%zu,\"latency_p50_ms\":%.4f,"
+              "\"latency_p99_ms\":%.4f,\"latency_max_ms\":%.4f}\n",
+              latency_s.size(), 1e3 * percentile(latency_s, 0.5), 1e3 * percentile(latency_s, 0.99),
+              1e3 * percentile(latency_s, 1.0));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -295,6 +411,11 @@ int main(int argc, char** argv) {
   if (mode == "reference") return runReference(std::atol(arg(argc, argv, "--frames", "200000").c_str()));
   if (mode == "syscall-reference")
     return runSyscallReference(std::atol(arg(argc, argv, "--frames", "200000").c_str()));
+  if (mode == "publish")
+    return runPublish(argc, argv, std::atof(arg(argc, argv, "--rate", "10000").c_str()),
+                      std::atof(arg(argc, argv, "--seconds", "10").c_str()));
+  if (mode == "subscribe")
+    return runSubscribe(argc, argv, std::atof(arg(argc, argv, "--seconds", "15").c_str()));
   if (mode == "bus")
     return runBus(arg(argc, argv, "--iface", "vcan0"), std::atof(arg(argc, argv, "--rate", "10000").c_str()),
                   std::atof(arg(argc, argv, "--seconds", "10").c_str()));
