@@ -97,7 +97,7 @@ if(NOT MW_SANITIZE)
   # Receive-path benchmark (built, not run by ctest): test/qemu_socketcan_bench.sh runs it in
   # the qemu guest at 10,000 frames/s; see README_vehicle_io.md.
   add_executable(socketcan_bench src/socketcan_bench.cpp)
-  target_include_directories(socketcan_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+  target_include_directories(socketcan_bench PRIVATE
     ${CATKIN_DEVEL_PREFIX}/include ${catkin_INCLUDE_DIRS})
   target_link_libraries(socketcan_bench can_to_ros_core ${catkin_LIBRARIES})
   add_dependencies(socketcan_bench ${PROJECT_NAME}_generate_messages_cpp)

@@ -7,6 +7,7 @@
 
 #include "can_to_ros/accel_command.h"
 #include "can_to_ros/dbc/codec.h"
+#include "can_to_ros/encode.h"
 
 namespace can_to_ros {
 
@@ -20,10 +21,7 @@ Frame encodeAccControl(const AccControlCommand& command, uint8_t bus) {
   m.mini_car = command.actuate;
   m.cancel_req = command.cancel;
   Frame f;
-  f.bus = bus;
-  f.id = dbc::AccControl::kId;
-  f.dlc = dbc::AccControl::kLength;
-  m.encode(f.data.data());  // the gate has clamped the value well inside the field's range
+  encodeFrame(m, 0.0, bus, &f);  // the gate has clamped the value well inside the field's range
   return f;
 }
 

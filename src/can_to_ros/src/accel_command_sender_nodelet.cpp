@@ -21,23 +21,12 @@
 #include "can_to_ros/CanFrame.h"
 #include "can_to_ros/CruiseState.h"
 #include "can_to_ros/accel_command.h"
+#include "can_to_ros/ros_conversions.h"
 #include "can_to_ros/socketcan.h"
 
 namespace can_to_ros {
 
 namespace {
-
-CanFrame toMsg(const Frame& f) {
-  CanFrame m;
-  m.header.stamp.fromSec(f.stamp_s);
-  m.bus = f.bus;
-  m.id = f.id;
-  m.is_extended = f.is_extended;
-  m.is_error = f.is_error;
-  m.dlc = f.dlc;
-  m.data.assign(f.data.begin(), f.data.begin() + f.dlc);
-  return m;
-}
 
 // The simulator's bus: every frame becomes a CanFrame message.
 class TopicSink : public FrameSink {

@@ -47,7 +47,7 @@
 #include <ros/ros.h>
 #include <ros/serialization.h>
 
-#include "ros/conversions.h"  // the receiver nodelet's message conversions
+#include "can_to_ros/ros_conversions.h"  // the receiver nodelet's message conversions
 #include "can_to_ros/dbc/codec.h"
 #include "can_to_ros/socketcan.h"
 #include "can_to_ros/vehicle_state_assembler.h"
