@@ -83,6 +83,7 @@ if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
   target_link_libraries(accel_command_sender_rostest ${catkin_LIBRARIES})
   add_dependencies(accel_command_sender_rostest ${PROJECT_NAME}_generate_messages_cpp
                    accel_command_sender_node can_to_ros_accel_command_nodelet)
+  add_rostest(test/accel_command_sender_simtime.test DEPENDENCIES accel_command_sender_rostest)
 endif()
 
 if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)

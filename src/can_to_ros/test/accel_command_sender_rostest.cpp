@@ -1,11 +1,14 @@
 // AccelCommandSenderNodelet over ROS: topic sink at 30 Hz, engage hold, clamping, read-only,
 // diagnostics.
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <rosgraph_msgs/Clock.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
+#include <atomic>
 #include <map>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include "can_to_ros/AccelCommand.h"
@@ -29,6 +32,23 @@ int16_t raw(const can_to_ros::CanFrame& f) { return static_cast<int16_t>((f.data
 
 TEST(AccelCommandSender, TopicSinkRateHoldClampAndReadOnly) {
   ros::NodeHandle nh;
+  // Under use_sim_time (accel_command_sender_simtime.test) this test is the clock: simulated
+  // time starts at 1000 s and runs at wall speed; the sender's timer and stamps must follow it.
+  const bool sim = ros::Time::isSimTime();
+  std::atomic<bool> clock_running{true};
+  std::thread clock_thread;
+  if (sim) {
+    ros::Publisher clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    clock_thread = std::thread([clock_pub, &clock_running]() mutable {
+      const ros::WallTime w0 = ros::WallTime::now();
+      while (clock_running) {
+        rosgraph_msgs::Clock c;
+        c.clock = ros::Time(1000.0 + (ros::WallTime::now() - w0).toSec());
+        clock_pub.publish(c);
+        ros::WallDuration(0.001).sleep();
+      }
+    });
+  }
   Recorder live, ro;
   std::map<std::string, std::string> diag;
   std::mutex diag_m;
@@ -75,6 +95,13 @@ TEST(AccelCommandSender, TopicSinkRateHoldClampAndReadOnly) {
   }
   ros::WallDuration(0.3).sleep();
   std::lock_guard<std::mutex> l(live.m);
+  ASSERT_FALSE(live.frames.empty());
+  if (sim) {  // frames stamped with simulated time, not the wall clock
+    EXPECT_GT(live.frames.front().header.stamp.toSec(), 1000.0);
+    EXPECT_LT(live.frames.back().header.stamp.toSec(), 1100.0);
+  } else {
+    EXPECT_GT(live.frames.front().header.stamp.toSec(), 1e9);
+  }
   const size_t n = live.frames.size();
   EXPECT_GE(n, 80u);  // 30 Hz over ~3.3 s
   EXPECT_LE(n, 110u);
@@ -103,6 +130,8 @@ TEST(AccelCommandSender, TopicSinkRateHoldClampAndReadOnly) {
   EXPECT_GT(std::stoi(diag["ticks_active"]), 0);
   EXPECT_GT(std::stoi(diag["clamped"]), 0);
   EXPECT_EQ(diag["frames_refused_by_allow_list"], "0");
+  clock_running = false;
+  if (clock_thread.joinable()) clock_thread.join();
 }
 
 int main(int argc, char** argv) {
