@@ -84,7 +84,7 @@ chmod +x "$work/initramfs/init"
 
 # 3. Boot. Software emulation (KVM guests hang on this machine); 2 vCPUs so the bridge and
 #    cansend/candump run side by side.
-echo "qemu test: booting $kver under qemu (tcg)" >&2
+echo "qemu test: booting $kver under qemu (-accel ${MW_QEMU_ACCEL:-tcg})" >&2
 start=$(date +%s)
 timeout "${MW_QEMU_TIMEOUT:-200}" qemu-system-x86_64 -accel "${MW_QEMU_ACCEL:-tcg}" -smp 2 -m 1024 -nographic -no-reboot \
   -kernel "$vmlinuz" -initrd "$work/initramfs.gz" \
@@ -94,9 +94,11 @@ timeout "${MW_QEMU_TIMEOUT:-200}" qemu-system-x86_64 -accel "${MW_QEMU_ACCEL:-tc
   > "$work/console.log" 2>&1 || {
     rc=$?
     tail -30 "$work/console.log" >&2
-    if [ ! -s "$out_dir/guest.rc" ] && grep -qiE 'could not|failed to|not supported' "$work/console.log" &&
-       ! grep -q 'Linux version' "$work/console.log"; then
-      skip "qemu cannot run here (exit $rc): $(grep -iE 'could not|failed to|not supported' "$work/console.log" | head -1)"
+    # qemu itself refused to start (its own "qemu-system-x86_64: ..." error, within seconds):
+    # the only case that is a skip. A timeout or a guest that ran and failed is a failure.
+    if [ "$rc" != 124 ] && [ $(( $(date +%s) - start )) -lt 30 ] && [ ! -s "$out_dir/guest.rc" ] &&
+       grep -q '^qemu-system-x86_64: ' "$work/console.log"; then
+      skip "qemu cannot run here (exit $rc): $(grep '^qemu-system-x86_64: ' "$work/console.log" | head -1)"
     fi
     fail "qemu exited with $rc (timeout ${MW_QEMU_TIMEOUT:-200} s); console log: $work/console.log"
   }
