@@ -156,7 +156,9 @@ class CanReceiverNodelet : public nodelet::Nodelet {
       pub_clock_.publish(c);
       last_clock_s_ = f.stamp_s;
     }
-    pub_rx_.publish(toMsg(f));
+    // Every frame is on car/can/rx for recording, but building and serializing ~10k msgs/s costs
+    // a few % of a core: skip it while nobody (rosbag, a tool) listens.
+    if (pub_rx_.getNumSubscribers() > 0) pub_rx_.publish(toMsg(f));
     namespace t = dbc::topics;
     if (publish & t::kVehicleState) {
       const VehicleStateData& v = assembler_.vehicleState();
