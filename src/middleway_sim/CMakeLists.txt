@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.16)
+project(middleway_sim)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
+# Debian ships FindGeographicLib.cmake outside the default module path.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+
+add_message_files(FILES SimTruth.msg)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES middleway_sim_core
+  CATKIN_DEPENDS message_runtime std_msgs)
+
+if(MW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ROS-free core: dynamics, I-24 geometry, RDS field, traffic, radar, VSL schedule, driver.
+add_library(middleway_sim_core
+  src/csv.cpp
+  src/longitudinal_dynamics.cpp
+  src/mile_marker_line.cpp
+  src/rds_speed_field.cpp
+  src/leader_profile.cpp
+  src/traffic.cpp
+  src/radar_model.cpp
+  src/vsl_schedule.cpp)
+target_include_directories(middleway_sim_core PUBLIC include ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(middleway_sim_core PUBLIC ${GeographicLib_LIBRARIES})
+target_compile_options(middleway_sim_core PRIVATE -Wall -Wextra)
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(middleway_sim_core_test
+    test/main.cpp
+    test/test_dynamics.cpp
+    test/test_geometry.cpp
+    test/test_rds_field.cpp
+    test/test_traffic.cpp
+    test/test_radar.cpp
+    test/test_vsl_schedule.cpp
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_compile_definitions(middleway_sim_core_test PRIVATE
+    MW_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+  target_link_libraries(middleway_sim_core_test middleway_sim_core)
+endif()
