@@ -4,7 +4,7 @@ project(middleway_sim)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs can_to_ros)
 # Debian ships FindGeographicLib.cmake outside the default module path.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
@@ -31,9 +31,13 @@ add_library(middleway_sim_core
   src/leader_profile.cpp
   src/traffic.cpp
   src/radar_model.cpp
-  src/vsl_schedule.cpp)
-target_include_directories(middleway_sim_core PUBLIC include ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(middleway_sim_core PUBLIC ${GeographicLib_LIBRARIES})
+  src/vsl_schedule.cpp
+  src/can_emitter.cpp
+  src/simulation.cpp
+  src/drive_summary.cpp)
+target_include_directories(middleway_sim_core PUBLIC include ${GeographicLib_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+target_link_libraries(middleway_sim_core PUBLIC ${GeographicLib_LIBRARIES} ${catkin_LIBRARIES})
+add_dependencies(middleway_sim_core ${catkin_EXPORTED_TARGETS})
 target_compile_options(middleway_sim_core PRIVATE -Wall -Wextra)
 
 if(CATKIN_ENABLE_TESTING)
@@ -45,6 +49,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_traffic.cpp
     test/test_radar.cpp
     test/test_vsl_schedule.cpp
+    test/test_can_emitter.cpp
+    test/test_simulation.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_compile_definitions(middleway_sim_core_test PRIVATE
     MW_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")

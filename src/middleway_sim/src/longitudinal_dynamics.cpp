@@ -27,10 +27,18 @@ double LongitudinalDynamics::drag_mps2(double speed_mps) const {
 }
 
 void LongitudinalDynamics::step(double accel_request_mps2, double dt_s) {
+  advance(accel_request_mps2, params_.accel_min_mps2, dt_s);
+}
+
+void LongitudinalDynamics::step_manual(double accel_request_mps2, double dt_s) {
+  advance(accel_request_mps2, std::min(params_.driver_brake_min_mps2, params_.accel_min_mps2), dt_s);
+}
+
+void LongitudinalDynamics::advance(double accel_request_mps2, double min_mps2, double dt_s) {
   if (!(dt_s > 0.0)) return;
   double request = accel_request_mps2;
   if (!std::isfinite(request)) request = 0.0;
-  request = std::clamp(request, params_.accel_min_mps2, params_.accel_max_mps2);
+  request = std::clamp(request, min_mps2, params_.accel_max_mps2);
   // Exact discretisation of the first-order lag over dt.
   const double alpha = 1.0 - std::exp(-dt_s / params_.actuator_lag_s);
   actuator_mps2_ += alpha * (request - actuator_mps2_);

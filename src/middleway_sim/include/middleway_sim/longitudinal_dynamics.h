@@ -9,6 +9,7 @@ struct DynamicsParams {
   double actuator_lag_s = 0.4;       // time constant from request to realised acceleration
   double accel_max_mps2 = 2.0;       // TSS2 ACC_CONTROL accepts [-3.5, 2.0]
   double accel_min_mps2 = -3.5;
+  double driver_brake_min_mps2 = -8.0;  // the driver's own brake pedal (not through ACC_CONTROL)
   double rolling_drag_mps2 = 0.04;   // uncompensated rolling resistance (while moving)
   double aero_drag_per_m = 1.2e-4;   // uncompensated aero drag: a = aero * v^2
 };
@@ -20,6 +21,8 @@ class LongitudinalDynamics {
   void reset(double position_m, double speed_mps);
   // Advances by dt_s with the requested acceleration (clamped to the limits).
   void step(double accel_request_mps2, double dt_s);
+  // The driver drives (cruise off): the brake pedal reaches driver_brake_min_mps2.
+  void step_manual(double accel_request_mps2, double dt_s);
 
   double position_m() const { return position_m_; }
   double speed_mps() const { return speed_mps_; }
@@ -32,6 +35,7 @@ class LongitudinalDynamics {
   double drag_mps2(double speed_mps) const;
 
  private:
+  void advance(double request_mps2, double min_mps2, double dt_s);
   DynamicsParams params_;
   double position_m_ = 0.0;
   double speed_mps_ = 0.0;
