@@ -56,3 +56,19 @@ if(CATKIN_ENABLE_TESTING)
     MW_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
   target_link_libraries(middleway_sim_core_test middleway_sim_core)
 endif()
+
+add_executable(derive_vsl_schedule src/tools/derive_vsl_schedule.cpp)
+target_link_libraries(derive_vsl_schedule middleway_sim_core)
+set_target_properties(derive_vsl_schedule PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(NOT MW_SANITIZE)
+  find_package(catkin REQUIRED COMPONENTS roscpp rosgraph_msgs sensor_msgs can_to_ros
+               middleway_controller message_generation std_msgs)
+  find_package(CURL REQUIRED)
+  add_executable(sim_node src/ros/sim_node.cpp)
+  target_include_directories(sim_node PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(sim_node middleway_sim_core ${catkin_LIBRARIES} CURL::libcurl)
+  add_dependencies(sim_node ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+
+  catkin_install_python(PROGRAMS scripts/drive DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()

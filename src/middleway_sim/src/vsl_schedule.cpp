@@ -15,15 +15,19 @@ namespace middleway_sim {
 
 std::vector<Gantry> load_westbound_gantries(const std::string& path) {
   const CsvTable t = CsvTable::read(path);
-  const size_t cid = t.column("vsl_id"), cmm = t.column("calculated_milemarker"),
-               cdir = t.column("latitude");
+  // gps2vsl's gantries.csv (vsl_id,direction,mile_marker,...) or the original
+  // vsl_locations.csv (direction in its `latitude` column).
+  const bool project = t.has_column("direction");
+  const size_t cid = t.column("vsl_id"),
+               cmm = t.column(project ? "mile_marker" : "calculated_milemarker"),
+               cdir = t.column(project ? "direction" : "latitude");
   std::vector<Gantry> out;
   for (size_t r = 0; r < t.rows(); ++r) {
     const std::string& dir = t.cell(r, cdir);
     if (dir != "w" && dir != "W") continue;
     out.push_back({int(t.number(r, cid)), t.number(r, cmm)});
   }
-  if (out.empty()) throw std::runtime_error(path + ": no westbound gantry (latitude column 'w')");
+  if (out.empty()) throw std::runtime_error(path + ": no westbound gantry (direction 'w')");
   return out;
 }
 
@@ -85,6 +89,21 @@ double posted_mph_at(const std::vector<VslChange>& schedule, int gantry_id, doub
     if (c.gantry_id == gantry_id && c.t_s <= t_s + 1e-9) mph = c.mph;
   }
   return mph;
+}
+
+std::vector<VslChange> load_vsl_schedule_csv(const std::string& path) {
+  const CsvTable t = CsvTable::read(path);
+  const size_t ct = t.column("time_s"), cg = t.column("gantry_id"), cm = t.column("mph");
+  std::vector<VslChange> out;
+  for (size_t r = 0; r < t.rows(); ++r) {
+    const double mph = t.number(r, cm);
+    if (mph < 0 || mph > 100 || mph != std::floor(mph)) {
+      throw std::runtime_error(path + ":" + std::to_string(t.line_of(r)) + ": mph must be a whole number 0-100");
+    }
+    out.push_back({t.number(r, ct), int(t.number(r, cg)), int(mph)});
+  }
+  if (out.empty()) throw std::runtime_error(path + ": no rows");
+  return out;
 }
 
 void write_vsl_schedule_csv(const std::string& path, const std::vector<VslChange>& schedule,

@@ -23,9 +23,9 @@ struct Gantry {
   double mm = 0.0;
 };
 
-// Reads the westbound gantries from a vsl_locations.csv table (`vsl_id`,
-// `calculated_milemarker`, and the direction "w" in its `latitude` column - a quirk of that
-// table). Throws std::runtime_error naming the file on bad data or no westbound gantry.
+// Reads the westbound gantries from gps2vsl's data/gantries.csv (`vsl_id,direction,
+// mile_marker`) or from the original vsl_locations.csv (`vsl_id`, `calculated_milemarker`, and
+// the direction "w" in its `latitude` column - a quirk of that table). Throws std::runtime_error naming the file on bad data or no westbound gantry.
 std::vector<Gantry> load_westbound_gantries(const std::string& path);
 
 struct VslRule {
@@ -53,9 +53,16 @@ std::vector<VslChange> derive_vsl_schedule(const RdsSpeedField& field,
 // The posted limit of a gantry at time t_s from a schedule (NaN before its first row).
 double posted_mph_at(const std::vector<VslChange>& schedule, int gantry_id, double t_s);
 
+// ROS time of field time 0 when a drive has no RDS field (a leader-only scenario).
+constexpr double kNoFieldEpochS = 1.0e9;
+
+// Reads a feed-server schedule CSV (`time_s,gantry_id,mph`, times as written). Throws
+// std::runtime_error naming file and line on bad rows or limits outside 0-100 mph.
+std::vector<VslChange> load_vsl_schedule_csv(const std::string& path);
+
 // Writes the feed server's CSV with times shifted by clock_offset_s (the ROS time of field
 // time 0 in the simulation: time_s = clock_offset_s + t_s). `label` goes into a leading
-// '#' comment line when not empty. Throws std::runtime_error when the file cannot be written.
+// '#' comment line when not empty (the feed server wants none: pass ""). Throws std::runtime_error when the file cannot be written.
 void write_vsl_schedule_csv(const std::string& path, const std::vector<VslChange>& schedule,
                             double clock_offset_s, const std::string& label);
 

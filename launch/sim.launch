@@ -1,0 +1,89 @@
+<!-- The whole middleway stack driving the virtual RAV4 of middleway_sim, on simulated time.
+     The same nodelets as on the car, with SocketCAN swapped for the simulator's bus:
+       can_to_ros receiver  source:=topic  (reads /sim/can/frames instead of can0)
+       ACC_CONTROL sender   sink:=topic    (publishes /car/can/tx instead of writing can0)
+     plus gps2vsl against the VSL feed server (a derived schedule on ROS time) and the
+     middleway_controller pipeline (its own launch file, unchanged).
+     Usually started by `rosrun middleway_sim drive` (which derives the schedule, picks the
+     ports and prints the summary); by hand:
+       roslaunch launch/sim.launch schedule:=/tmp/s.csv rds:=... summary:=/tmp/s.json bag:=/tmp/d.bag -->
+<launch>
+  <arg name="rds" default="$(find vsl_viz)/data/rds/2024-07-08.csv" doc="RDS file (ASMx layout); empty: no traffic"/>
+  <arg name="traffic" default="true"/>
+  <arg name="leader" default="" doc="leader CSV time_s,speed_mps[,lane]"/>
+  <arg name="schedule" doc="feed server schedule CSV (time_s on ROS time)"/>
+  <arg name="feed_port" default="18940"/>
+  <arg name="summary" default=""/>
+  <arg name="bag" default="" doc="bag to record; empty: none"/>
+  <arg name="bag_topics" default="/clock /sim/truth /middleway/state /vsl/state /gps/fix /car/state /car/cruise /car/lead /car/radar/tracks /car/cruise/accel_cmd"/>
+  <arg name="duration" default="0" doc="simulated seconds; 0: until the end of the road"/>
+  <arg name="start_offset" default="3600" doc="seconds into the RDS file at the start (3600: 07:00 local)"/>
+  <arg name="start_mm" default="69.9"/>
+  <arg name="end_mm" default="53.4"/>
+  <arg name="initial_speed" default="25.0"/>
+  <arg name="time_factor" default="10" doc="at most this many simulated seconds per wall second"/>
+  <arg name="driver" default="1:mode=normal,1:set=75,5:engage"/>
+  <arg name="events" default=""/>
+  <arg name="seed" default="1"/>
+  <arg name="radar_dropout_probability" default="0.02"/>
+  <arg name="leader_gap" default="40.0"/>
+  <arg name="rviz" default="false"/>
+  <arg name="output" default="log"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <!-- The simulator: /clock, the virtual car's CAN bus, GPS, ground truth; required: the drive ends with it. -->
+  <node pkg="middleway_sim" type="sim_node" name="middleway_sim" required="true" output="screen">
+    <param name="rds" value="$(arg rds)"/>
+    <param name="traffic" value="$(arg traffic)"/>
+    <param name="leader" value="$(arg leader)"/>
+    <param name="schedule" value="$(arg schedule)"/>
+    <param name="mm_locations" value="$(find gps2vsl)/data/mm_locations.csv"/>
+    <param name="gantries" value="$(find gps2vsl)/data/gantries.csv"/>
+    <param name="summary" value="$(arg summary)"/>
+    <param name="feed_control_url" value="http://127.0.0.1:$(arg feed_port)/control"/>
+    <param name="duration_s" value="$(arg duration)"/>
+    <param name="start_offset_s" value="$(arg start_offset)"/>
+    <param name="start_mm" value="$(arg start_mm)"/>
+    <param name="end_mm" value="$(arg end_mm)"/>
+    <param name="initial_speed_mps" value="$(arg initial_speed)"/>
+    <param name="time_factor" value="$(arg time_factor)"/>
+    <param name="driver" value="$(arg driver)"/>
+    <param name="events" value="$(arg events)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="radar_dropout_probability" value="$(arg radar_dropout_probability)"/>
+    <param name="leader_gap_m" value="$(arg leader_gap)"/>
+  </node>
+
+  <!-- Vehicle interface (can_to_ros): the car's nodelets in one manager. -->
+  <node pkg="nodelet" type="nodelet" name="car_manager" args="manager" output="$(arg output)"/>
+  <node pkg="nodelet" type="nodelet" name="can_receiver"
+        args="load can_to_ros/CanReceiverNodelet car_manager" output="$(arg output)">
+    <param name="source" value="topic"/>
+    <param name="frame_topic" value="/sim/can/frames"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="accel_command_sender"
+        args="load can_to_ros/AccelCommandSenderNodelet car_manager" output="$(arg output)">
+    <param name="sink" value="topic"/>
+  </node>
+
+  <!-- Posted limits: the feed server on the simulation's clock, gps2vsl fetching it. -->
+  <node pkg="gps2vsl" type="vsl_feed_server" name="vsl_feed_server" required="true" output="$(arg output)"
+        args="--schedule $(arg schedule) --layout deployed --port $(arg feed_port) --clock ros"/>
+  <node pkg="gps2vsl" type="gps2vsl" name="gps2vsl" output="$(arg output)">
+    <param name="feed_url" value="http://127.0.0.1:$(arg feed_port)/vsl"/>
+    <param name="feed_layout" value="deployed"/>
+  </node>
+
+  <!-- The controller, exactly as on the car. -->
+  <include file="$(find middleway_controller)/launch/middleway.launch">
+    <arg name="output" value="$(arg output)"/>
+  </include>
+
+  <node if="$(eval bag != '')" pkg="rosbag" type="record" name="recorder" output="$(arg output)"
+        args="-O $(arg bag) $(arg bag_topics)"/>
+
+  <include if="$(arg rviz)" file="$(find vsl_viz)/launch/drive_markers.launch">
+    <arg name="rviz" value="true"/>
+  </include>
+</launch>
