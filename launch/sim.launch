@@ -29,11 +29,12 @@
   <arg name="leader_gap" default="40.0"/>
   <arg name="rviz" default="false"/>
   <arg name="output" default="log"/>
+  <arg name="sim_required" default="true" doc="the launch ends with the drive (false under rostest, which ends it)"/>
 
   <param name="/use_sim_time" value="true"/>
 
   <!-- The simulator: /clock, the virtual car's CAN bus, GPS, ground truth; required: the drive ends with it. -->
-  <node pkg="middleway_sim" type="sim_node" name="middleway_sim" required="true" output="screen">
+  <node pkg="middleway_sim" type="sim_node" name="middleway_sim" required="$(arg sim_required)" output="screen">
     <param name="rds" value="$(arg rds)"/>
     <param name="traffic" value="$(arg traffic)"/>
     <param name="leader" value="$(arg leader)"/>

@@ -71,4 +71,12 @@ if(NOT MW_SANITIZE)
   add_dependencies(sim_node ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
 
   catkin_install_python(PROGRAMS scripts/drive DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+  if(CATKIN_ENABLE_TESTING)
+    find_package(rostest REQUIRED)
+    # Closed-loop scenarios: the whole stack (launch/sim.launch) through the simulator.
+    foreach(s leader_brake cut_in vsl_drop feed_outage gps_loss radar_dropout stop_and_go)
+      add_rostest(test/scenario_${s}.test)
+    endforeach()
+  endif()
 endif()

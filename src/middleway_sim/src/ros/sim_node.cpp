@@ -16,6 +16,7 @@
 #include <middleway_sim/SimTruth.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -108,6 +109,7 @@ class SimNode {
       return 2;
     }
     cfg_ = cfg;
+    if (!summary_path_.empty()) std::remove(summary_path_.c_str());  // a stale one must not pass for this drive
     for (const auto& e : cfg.events)
       if (e.name == "feed_outage" && feed_control_url_.empty())
         ROS_WARN("middleway_sim: feed_outage event without ~feed_control_url: the feed is not faulted");
