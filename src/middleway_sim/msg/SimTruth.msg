@@ -1,6 +1,7 @@
 # Ground truth of the simulator at one step (what no sensor of the stack sees exactly).
 # header.stamp: simulated time.
 Header header
+float64 sim_time_s            # seconds since the drive started (header.stamp - that start)
 float64 ego_position_m        # along the westbound road from the start
 float64 ego_mile_marker
 float64 ego_speed_mps

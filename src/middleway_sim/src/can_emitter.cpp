@@ -104,6 +104,7 @@ void CanEmitter::emit(std::vector<can_to_ros::Frame>* out, double t, const CarCa
       break;
     }
     case kDsu: {
+      if (!s.radar_on) break;  // the ACC's lead comes from the same radar
       dbc::DsuCruise m;
       m.main_on = s.main_on;
       m.set_speed = uint64_t(std::clamp(std::round(mps_to_kph(s.set_speed_mps)), 0.0, 255.0));

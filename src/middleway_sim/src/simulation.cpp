@@ -214,7 +214,6 @@ StepOutput Simulation::step() {
   can_.gas_released = true;
   can_.radar_on = !event_active("radar_dropout");
   can_.lead = radar_.lead(traffic_.vehicles(), ego_.position_m(), ego_.speed_mps(), cfg_.ego_lane);
-  if (!can_.radar_on) can_.lead = LeadSim{};  // the ACC's lead comes from the same radar
   if (t_s_ >= next_radar_t_s_) {
     can_.tracks = radar_.scan(t_s_, traffic_.vehicles(), ego_.position_m(), ego_.speed_mps(),
                               ego_.accel_mps2(), cfg_.ego_lane);

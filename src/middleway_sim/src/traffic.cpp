@@ -63,13 +63,14 @@ void Traffic::initialize(double t_s, double ego_pos, double ego_speed, int ego_l
   vehicles_.clear();
   leader_ = leader;
   leader_id_ = -1;
+  leader_t0_s_ = t_s;  // the profile's time 0 is the start of the drive
   if (leader_) {
     Vehicle v;
     v.id = next_id_++;
-    v.lane = leader_->lane(t_s) > 0 ? leader_->lane(t_s) : ego_lane;
+    v.lane = leader_->lane(0.0) > 0 ? leader_->lane(0.0) : ego_lane;
     v.from_lane = v.lane;
     v.position_m = ego_pos + params_.scripted_leader_gap_m + v.length_m;
-    v.speed_mps = leader_->speed_mps(t_s);
+    v.speed_mps = leader_->speed_mps(0.0);
     v.scripted = true;
     leader_id_ = v.id;
     vehicles_.push_back(v);
@@ -166,7 +167,7 @@ void Traffic::step(double t_s, double dt_s, double ego_pos, double ego_speed, in
   // Scripted leader lane changes (a lane column in the CSV makes cut-ins and cut-outs).
   for (auto& v : vehicles_) {
     if (v.scripted && leader_ && leader_->has_lane()) {
-      const int l = leader_->lane(t_s);
+      const int l = leader_->lane(t_s - leader_t0_s_);
       if (l != v.lane) { v.from_lane = v.lane; v.lane = l; v.lane_change_t_s = t_s; }
     }
   }
@@ -191,7 +192,7 @@ void Traffic::step(double t_s, double dt_s, double ego_pos, double ego_speed, in
     Vehicle& v = vehicles_[i];
     double v_next;
     if (v.scripted) {
-      v_next = leader_->speed_mps(t_s + dt_s);
+      v_next = leader_->speed_mps(t_s + dt_s - leader_t0_s_);
       v.accel_mps2 = (v_next - v.speed_mps) / dt_s;
     } else {
       v_next = std::max(0.0, v.speed_mps + accel[i] * dt_s);

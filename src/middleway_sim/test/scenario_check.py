@@ -9,10 +9,10 @@ and /sim/truth recorded meanwhile, then asserts (private params; empty = not che
   ~accel_min/max    realised ego acceleration bounds (truth), m/s^2 (default -3.8 / 2.05:
                     the car's ACC limits -3.5 / 2.0 plus drag and lag overshoot)
   ~u_min/max        the controller's command bounds (default -3.5 / 2.0)
-  ~max_speed_after  "T:V": ego speed <= V m/s from sim time T on
+  ~max_speed_after  "A[-B]:V": ego speed <= V m/s from sim time A on (until B)
   ~min_speed_below  the ego's lowest speed must be below this (stop-and-go happened)
   ~flag_window      "FIELD@A-B": a /middleway/state boolean FIELD true somewhere in [A, B+2] s
-                    and false again from B+10 s on
+                    and false again from B+10 s on (also ~flag_window_2)
   ~min_engaged_s    the summary's engaged time at least this
 Always: no collision (summary and truth), the summary has exactly the documented keys.
 """
@@ -39,19 +39,27 @@ class Scenario(unittest.TestCase):
         cls.states, cls.truth = [], []
         cls.t0 = None
         rospy.Subscriber("/middleway/state", MiddlewayState, lambda m: cls.states.append(m), queue_size=1000)
-        rospy.Subscriber("/sim/truth", SimTruth, lambda m: cls.truth.append(m), queue_size=1000)
+        cls.last_truth_wall = time.time()
+
+        def on_truth(m):
+            cls.truth.append(m)
+            cls.last_truth_wall = time.time()
+        rospy.Subscriber("/sim/truth", SimTruth, on_truth, queue_size=1000)
         path = rospy.get_param("~summary")
         timeout = rospy.get_param("~timeout_s", 240.0)
         start = time.time()
         while not os.path.exists(path) and time.time() - start < timeout and not rospy.is_shutdown():
+            # Fail fast when the simulator never started or died (no truth for a long while).
+            if time.time() - start > 45.0 and (not cls.truth or time.time() - cls.last_truth_wall > 20.0):
+                break
             time.sleep(0.2)
         time.sleep(0.5)  # the file is written in one go; let the last messages arrive
         cls.summary = None
         if os.path.exists(path):
             with open(path) as f:
                 cls.summary = json.load(f)
-        # Simulated time of each message relative to the drive's start (first truth stamp - 0.05 s).
-        cls.t0 = cls.truth[0].header.stamp.to_sec() - 0.05 if cls.truth else 0.0
+        # The drive's start on ROS time (any truth message tells it, even if the first were missed).
+        cls.t0 = cls.truth[0].header.stamp.to_sec() - cls.truth[0].sim_time_s if cls.truth else 0.0
 
     def rel(self, msg):
         return msg.header.stamp.to_sec() - self.t0
@@ -97,25 +105,32 @@ class Scenario(unittest.TestCase):
     def test_speed_conditions(self):
         spec = rospy.get_param("~max_speed_after", "")
         if spec:
-            t, v = (float(x) for x in spec.split(":"))
-            after = [m.ego_speed_mps for m in self.truth if self.rel(m) >= t]
-            self.assertTrue(after, f"no truth after {t} s")
+            when, v = spec.split(":")
+            v = float(v)
+            a, _, b = when.partition("-")
+            a, b = float(a), float(b) if b else float("inf")
+            after = [m.ego_speed_mps for m in self.truth if a <= self.rel(m) <= b]
+            self.assertTrue(after, f"no truth in [{a}, {b}] s")
             self.assertLessEqual(max(after), v)
         below = rospy.get_param("~min_speed_below", 0.0)
         if below:
             self.assertLess(min(m.ego_speed_mps for m in self.truth), below)
 
     def test_flag_window(self):
-        spec = rospy.get_param("~flag_window", "")
-        if not spec:
-            return
+        for key in ("~flag_window", "~flag_window_2"):
+            spec = rospy.get_param(key, "")
+            if spec:
+                self.check_flag(spec)
+
+    def check_flag(self, spec):
         field, window = spec.split("@")
         a, b = (float(x) for x in window.split("-"))
         inside = [getattr(m, field) for m in self.states if a <= self.rel(m) <= b + 2.0]
         after = [getattr(m, field) for m in self.states if self.rel(m) >= b + 10.0]
         self.assertTrue(any(inside), f"{field} never true in [{a}, {b + 2}] s")
         self.assertTrue(after, f"no /middleway/state after {b + 10} s")
-        self.assertFalse(any(after), f"{field} still true after {b + 10} s")
+        late = [round(self.rel(m), 2) for m in self.states if self.rel(m) >= b + 10.0 and getattr(m, field)]
+        self.assertFalse(late, f"{field} still true after {b + 10} s, at {late[:20]} (of {len(after)})")
 
 
 if __name__ == "__main__":

@@ -100,13 +100,13 @@ TEST(CanEmitter, RadarCounterRollsOverAndNoLeadIs252) {
   for (size_t i = 1; i < counters.size(); ++i) EXPECT_EQ(counters[i], (counters[i - 1] + 1) % 256);
 }
 
-TEST(CanEmitter, RadarDropoutSilencesOnlyTheRadar) {
+TEST(CanEmitter, RadarDropoutSilencesTheRadarAndItsLeadOnly) {
   CanEmitter e;
   CarCanState s = cruising();
   s.radar_on = false;
   int radar = 0, speed = 0;
   for (const auto& f : run(&e, s, 1.0)) {
-    radar += (f.id >= 0x180 && f.id < 0x1A0);
+    radar += (f.id >= 0x180 && f.id < 0x1A0) || f.id == 0x365;
     speed += f.id == 0xB4;
   }
   EXPECT_EQ(radar, 0);

@@ -139,12 +139,12 @@ TEST(Simulation, RadarDropoutSilencesTracksAndTheLead) {
   int in = 0, out_of = 0;
   while (sim.t_s() < 3.0) {
     for (const auto& f : sim.step().frames) {
-      if (f.id != 0x180) continue;
+      if (f.id != 0x180 && f.id != 0x365) continue;
       (f.stamp_s >= 1.0 && f.stamp_s < 2.0 ? in : out_of)++;
     }
   }
   EXPECT_EQ(in, 0);
-  EXPECT_GE(out_of, 38);
+  EXPECT_GE(out_of, 38 + 8);
 }
 
 TEST(Simulation, PostedLimitIsTheScheduleAtTheGantryTheEgoIsUnder) {

@@ -136,6 +136,19 @@ TEST(Traffic, ScriptedLeaderFollowsItsProfileAndItsLaneColumnMakesACutIn) {
   }
 }
 
+TEST(Traffic, LeaderProfileTimeStartsWithTheDrive) {
+  // A drive that starts 3600 s into the field: the profile still starts at its own t=0.
+  const auto leader = LeaderProfile::parse("time_s,speed_mps\n0,20\n10,20\n12,10\n100,10\n", "l.csv");
+  Traffic traffic(TrafficParams{}, [](double, double, int) { return 20.0; }, 70.0, {2});
+  traffic.initialize(3600.0, 0.0, 20.0, 2, &leader);
+  double ego = 0.0;
+  for (int i = 0; i < 100; ++i) traffic.step(3600.0 + i * 0.1, 0.1, ego += 2.0, 20.0, 2);
+  ASSERT_NE(traffic.leader_of(ego, 2), nullptr);
+  EXPECT_NEAR(traffic.leader_of(ego, 2)->speed_mps, 20.0, 1e-9);
+  for (int i = 100; i < 150; ++i) traffic.step(3600.0 + i * 0.1, 0.1, ego += 1.0, 10.0, 2);
+  EXPECT_NEAR(traffic.leader_of(ego, 2)->speed_mps, 10.0, 1e-9);
+}
+
 TEST(Traffic, CutInMovesTheNearestAdjacentVehicleIntoTheEgoLane) {
   Traffic traffic(TrafficParams{}, [](double, double, int) { return 25.0; }, 70.0, {1, 2, 3});
   traffic.initialize(0.0, 0.0, 25.0, 2, nullptr);

@@ -27,7 +27,7 @@ struct CarCanState {
   DriveMode drive_mode = DriveMode::kNormal;
   LeadSim lead;
   std::array<RadarTrackSim, RadarModel::kSlots> tracks{};
-  bool radar_on = true;        // false: no TRACK frames (radar dropout)
+  bool radar_on = true;        // false: no TRACK frames and no DSU_CRUISE (radar dropout)
 };
 
 struct MessageRate {

@@ -66,7 +66,8 @@ class Traffic {
   Traffic(const TrafficParams& params, SpeedField field, double origin_mm, std::vector<int> lanes);
 
   // Fills the window around the ego (ego lane only ahead of it); with a leader profile the
-  // first vehicle ahead in the profile's lane (or the ego's) is the scripted leader.
+  // first vehicle ahead in the profile's lane (or the ego's) is the scripted leader, its
+  // profile's time 0 at t_s.
   void initialize(double t_s, double ego_position_m, double ego_speed_mps, int ego_lane,
                   const LeaderProfile* leader);
   // Advances by dt with the ego at its new state (vehicles behind the ego follow it).
@@ -94,6 +95,7 @@ class Traffic {
   std::vector<Vehicle> vehicles_;
   const LeaderProfile* leader_ = nullptr;
   int leader_id_ = -1;
+  double leader_t0_s_ = 0.0;
   int next_id_ = 0;
   std::mt19937 rng_;
 };

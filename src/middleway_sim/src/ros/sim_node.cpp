@@ -64,6 +64,8 @@ class SimNode {
     pnh_.param("truth_rate_hz", truth_rate_hz_, 20.0);
     pnh_.param("progress_period_s", progress_period_s_, 30.0);
     pnh_.param("wait_for_stack_s", wait_for_stack_s_, 30.0);
+    pnh_.param("wait_for_controller", wait_for_controller_, true);
+    pnh_.param("max_stack_lag_s", max_stack_lag_s_, 0.1);
 
     ms::SimConfig cfg;
     pnh_.param("start_mm", cfg.start_mm, cfg.start_mm);
@@ -136,28 +138,30 @@ class SimNode {
   ros::Time stamp(double t_s) const { return ros::Time(clock0_s_ + t_s); }
 
   bool wait_for_stack() {
-    // The stack's receiver must listen to the bus before the drive starts; meanwhile /clock
-    // ticks at t=0 so that nodes on sim time come up.
+    // The stack must be up before the drive starts: the receiver reading the bus, the ACC_CONTROL
+    // sender and the controller connected. /clock holds at t=0 meanwhile (the sender's and the
+    // controller's timers run on it, so a tick cannot be waited for).
     const auto t0 = std::chrono::steady_clock::now();
     while (ros::ok()) {
       publish_clock(0.0);
       ros::spinOnce();
-      if (frames_pub_.getNumSubscribers() > 0 && (tx_seen_ || !wait_for_tx_)) break;
+      if (frames_pub_.getNumSubscribers() > 0 && tx_sub_.getNumPublishers() > 0 &&
+          (state_sub_.getNumPublishers() > 0 || !wait_for_controller_)) break;
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (waited > wait_for_stack_s_) {
-        ROS_FATAL("middleway_sim: after %.0f s nobody reads /sim/can/frames (%u) or sends /car/can/tx (%s): "
-                  "is the stack (can_to_ros receiver source:=topic, sender sink:=topic) running?",
-                  waited, frames_pub_.getNumSubscribers(), tx_seen_ ? "yes" : "no");
+        ROS_FATAL("middleway_sim: after %.0f s the stack is not up: /sim/can/frames readers %u, /car/can/tx "
+                  "publishers %u, /middleway/state publishers %u (can_to_ros receiver source:=topic, sender "
+                  "sink:=topic, middleway_controller)",
+                  waited, frames_pub_.getNumSubscribers(), tx_sub_.getNumPublishers(), state_sub_.getNumPublishers());
         return false;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // subscriptions settle
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // subscriptions settle
     return ros::ok();
   }
 
   void on_tx(const can_to_ros::CanFrame::ConstPtr& m) {
-    tx_seen_ = true;
     can_to_ros::Frame f;
     f.id = m->id;
     f.is_extended = m->is_extended;
@@ -170,6 +174,7 @@ class SimNode {
     summary_.add_controller(m->header.stamp.toSec() - clock0_s_, m->engaged, m->mode, m->v_ego_mps,
                             m->v_pr_valid, m->v_pr_mps);
     last_mode_ = m->mode_name;
+    last_state_t_s_ = std::max(last_state_t_s_, m->header.stamp.toSec() - clock0_s_);
     ++states_;
   }
 
@@ -194,6 +199,16 @@ class SimNode {
         std::this_thread::sleep_for(std::chrono::microseconds(int64_t(1e6 * (t / time_factor_ - wall))));
       }
       ros::spinOnce();
+      // Never run ahead of the stack by more than max_stack_lag_s of simulated time (the
+      // controller's newest /middleway/state): results then do not depend on the machine's load.
+      if (max_stack_lag_s_ > 0 && states_ > 0) {
+        const auto lag0 = std::chrono::steady_clock::now();
+        while (ros::ok() && t - last_state_t_s_ > max_stack_lag_s_ &&
+               std::chrono::steady_clock::now() - lag0 < std::chrono::seconds(2)) {
+          std::this_thread::sleep_for(std::chrono::microseconds(200));
+          ros::spinOnce();
+        }
+      }
       if (!feed_control_url_.empty()) {
         const bool outage = sim_->event_active("feed_outage");
         if (outage != feed_faulted) { feed_fault(outage ? "http500" : "none"); feed_faulted = outage; }
@@ -251,6 +266,7 @@ class SimNode {
   void publish_truth(const ms::Truth& tr) {
     middleway_sim::SimTruth m;
     m.header.stamp = stamp(tr.t_s);
+    m.sim_time_s = tr.t_s;
     m.ego_position_m = tr.ego_position_m;
     m.ego_mile_marker = tr.ego_mile_marker;
     m.ego_speed_mps = tr.ego_speed_mps;
@@ -297,8 +313,8 @@ class SimNode {
   ms::DriveSummary summary_;
   std::string summary_path_, feed_control_url_, end_reason_, last_mode_;
   double duration_s_ = 0, time_factor_ = 10, truth_rate_hz_ = 20, progress_period_s_ = 30, wait_for_stack_s_ = 30;
-  double clock0_s_ = 0;
-  bool tx_seen_ = false, wait_for_tx_ = true;
+  double clock0_s_ = 0, last_state_t_s_ = 0, max_stack_lag_s_ = 0.1;
+  bool wait_for_controller_ = true;
   int bad_logged_ = 0;
   uint64_t states_ = 0;
 };
