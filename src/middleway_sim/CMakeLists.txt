@@ -78,5 +78,7 @@ if(NOT MW_SANITIZE)
     foreach(s leader_brake cut_in vsl_drop feed_outage gps_loss radar_dropout stop_and_go)
       add_rostest(test/scenario_${s}.test)
     endforeach()
+    # Regression: the stack in replay reproduces the recorded /middleway/state.
+    add_rostest(test/regression_replay.test)
   endif()
 endif()
