@@ -210,6 +210,33 @@ void Traffic::step(double t_s, double dt_s, double ego_pos, double ego_speed, in
                     return v.lane == ego_lane && v.position_m < ego_pos - 1.0;
                   }), vehicles_.end());
   refill(t_s + dt_s, ego_pos, ego_speed, ego_lane);
+  if (params_.gap_filling && t_s >= next_fill_check_t_s_) {
+    next_fill_check_t_s_ = t_s + 1.0;
+    fill_gap(t_s, ego_pos, ego_speed, ego_lane);
+  }
+}
+
+void Traffic::fill_gap(double t_s, double ego_pos, double ego_speed, int ego_lane) {
+  const Vehicle* lead = leader_of(ego_pos, ego_lane);
+  if (lead && lead->scripted) return;  // a scripted leader's scenario is not disturbed
+  const double gap = lead ? lead->position_m - lead->length_m - ego_pos : params_.window_ahead_m;
+  if (gap < std::max(params_.fill_min_gap_m, params_.fill_time_gap_s * ego_speed)) return;
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  if (u01(rng_) >= params_.fill_probability) return;
+  const double land_min = params_.follow.min_gap_m + params_.fill_land_headway_s * ego_speed;
+  Vehicle* best = nullptr;
+  for (auto& v : vehicles_) {
+    if (v.scripted || std::abs(v.lane - ego_lane) != 1) continue;
+    const double g = v.position_m - v.length_m - ego_pos;
+    if (g < land_min || v.position_m > ego_pos + gap - 15.0) continue;
+    if (v.speed_mps + closing_margin_mps(g) < ego_speed) continue;  // the ego could not brake gently to it
+    if (!best || v.position_m < best->position_m) best = &v;
+  }
+  if (!best) return;
+  best->from_lane = best->lane;
+  best->lane = ego_lane;
+  best->lane_change_t_s = t_s;
+  ++gap_fills_;
 }
 
 int Traffic::cut_in(double t_s, double ego_pos, int ego_lane, double gap_m) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <tuple>
 
 #include "middleway_sim/leader_profile.h"
 #include "middleway_sim/rds_speed_field.h"
@@ -147,6 +148,34 @@ TEST(Traffic, LeaderProfileTimeStartsWithTheDrive) {
   EXPECT_NEAR(traffic.leader_of(ego, 2)->speed_mps, 20.0, 1e-9);
   for (int i = 100; i < 150; ++i) traffic.step(3600.0 + i * 0.1, 0.1, ego += 1.0, 10.0, 2);
   EXPECT_NEAR(traffic.leader_of(ego, 2)->speed_mps, 10.0, 1e-9);
+}
+
+TEST(Traffic, AdjacentDriversFillALargeGapAheadOfTheEgo) {
+  // The ego holds 20 m/s while the field runs at 30: without gap filling its leader pulls away.
+  auto run = [](bool filling) {
+    TrafficParams p;
+    p.gap_filling = filling;
+    Traffic traffic(p, [](double, double, int) { return 30.0; }, 70.0, {1, 2, 3});
+    traffic.initialize(0.0, 0.0, 20.0, 2, nullptr);
+    double ego = 0.0, max_gap = 0.0, min_gap = 1e9;
+    for (int i = 0; i < 3000; ++i) {
+      ego += 2.0;
+      traffic.step(i * 0.1, 0.1, ego, 20.0, 2);
+      const Vehicle* lead = traffic.leader_of(ego, 2);
+      const double g = lead ? lead->position_m - lead->length_m - ego : 1e9;
+      if (i > 600) max_gap = std::max(max_gap, std::min(g, 1e9));
+      min_gap = std::min(min_gap, g);
+    }
+    return std::make_tuple(traffic.gap_fills(), max_gap, min_gap);
+  };
+  const auto [fills, max_gap, min_gap] = run(true);
+  EXPECT_GT(fills, 5);
+  EXPECT_LT(max_gap, 200.0);
+  EXPECT_GT(min_gap, 2.5 + 1.2 * 20.0 - 1.0);  // nobody lands closer than the landing headway
+  const auto [no_fills, free_gap, unused] = run(false);
+  (void)unused;
+  EXPECT_EQ(no_fills, 0);
+  EXPECT_GT(free_gap, 250.0);
 }
 
 TEST(Traffic, CutInMovesTheNearestAdjacentVehicleIntoTheEgoLane) {

@@ -54,6 +54,16 @@ struct TrafficParams {
   double initial_leader_gap_m = 40.0;   // the ego lane's first vehicle at the start
   double scripted_leader_gap_m = 40.0;  // a CSV leader's gap to the ego at the start
   double min_desired_mps = 0.5;     // a field speed of ~0 still lets queues creep
+  // Gap filling: drivers in the adjacent lanes move into a large gap ahead of the ego (as on
+  // the real road, where a car that holds back does not keep an empty lane ahead of it).
+  // Checked once a second: a gap over max(fill_min_gap_m, fill_time_gap_s x ego speed) is
+  // filled, with probability fill_probability, by an adjacent vehicle that lands at least
+  // fill_land_headway_s x ego speed + min gap ahead of the ego and 15 m behind the leader.
+  bool gap_filling = true;
+  double fill_min_gap_m = 60.0;
+  double fill_time_gap_s = 3.0;
+  double fill_land_headway_s = 1.2;
+  double fill_probability = 0.3;
   unsigned seed = 1;
 };
 
@@ -81,6 +91,7 @@ class Traffic {
   int cut_in(double t_s, double ego_position_m, int ego_lane, double gap_m);
   double mile_marker(double position_m) const;
   int spawned() const { return next_id_; }
+  int gap_fills() const { return gap_fills_; }
 
  private:
   double spacing_m(double speed_mps);
@@ -97,7 +108,10 @@ class Traffic {
   int leader_id_ = -1;
   double leader_t0_s_ = 0.0;
   int next_id_ = 0;
+  int gap_fills_ = 0;
+  double next_fill_check_t_s_ = -1e9;
   std::mt19937 rng_;
+  void fill_gap(double t_s, double ego_position_m, double ego_speed_mps, int ego_lane);
 };
 
 }  // namespace middleway_sim
