@@ -2,9 +2,13 @@
 # their nodelet, the ROS-free socketcan_bridge tool, their tests and the receive benchmark.
 # Included at the end of src/can_to_ros/CMakeLists.txt.
 
-# ROS-free core (Linux SocketCAN + std only).
+# SocketCAN source/sink join the ROS-free core, so that makeFrameSource() (the receiver's
+# factory) has its "socketcan" branch.
+target_sources(can_to_ros_core PRIVATE src/socketcan.cpp src/socketcan_source.cpp)
+target_compile_definitions(can_to_ros_core PUBLIC CAN_TO_ROS_HAVE_SOCKETCAN)
+
+# The ACC_CONTROL gate, allow-list, sender and encoder (ROS-free).
 add_library(can_to_ros_vehicle_io
-  src/socketcan.cpp
   src/accel_command.cpp
   src/accel_command_codec.cpp)
 target_include_directories(can_to_ros_vehicle_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -79,4 +83,25 @@ if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
   target_link_libraries(accel_command_sender_rostest ${catkin_LIBRARIES})
   add_dependencies(accel_command_sender_rostest ${PROJECT_NAME}_generate_messages_cpp
                    accel_command_sender_node can_to_ros_accel_command_nodelet)
+  add_rostest(test/accel_command_sender_simtime.test DEPENDENCIES accel_command_sender_rostest)
+endif()
+
+if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
+  # launch/vehicle.launch (repository root) wired up: nodelets load, missing interfaces reported.
+  add_rostest(test/socketcan_vehicle_launch.test)
+  add_rostest(test/socketcan_vehicle_launch.test ARGS read_only:=true)
+  catkin_install_python(PROGRAMS test/socketcan_vehicle_launch_test.py
+                        DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+if(NOT MW_SANITIZE)
+  # Receive-path benchmark (built, not run by ctest): test/qemu_socketcan_bench.sh runs it in
+  # the qemu guest at 10,000 frames/s; see README_vehicle_io.md.
+  add_executable(socketcan_bench src/socketcan_bench.cpp)
+  target_include_directories(socketcan_bench PRIVATE
+    ${CATKIN_DEVEL_PREFIX}/include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(socketcan_bench can_to_ros_core ${catkin_LIBRARIES})
+  add_dependencies(socketcan_bench ${PROJECT_NAME}_generate_messages_cpp)
+  set_target_properties(socketcan_bench PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
