@@ -49,7 +49,8 @@ install(DIRECTORY data launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION} OP
 
 if(CATKIN_ENABLE_TESTING)
   set(gps2vsl_test_defs GPS2VSL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-      GPS2VSL_FEED_SERVER="${CMAKE_CURRENT_SOURCE_DIR}/scripts/vsl_feed_server")
+      GPS2VSL_FEED_SERVER="${CMAKE_CURRENT_SOURCE_DIR}/scripts/vsl_feed_server"
+      GPS2VSL_TEST_TLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/tls")
   foreach(t corridor heading selector gps_input vsl_feed feed_client)
     catkin_add_gtest(gps2vsl_test_${t} test/test_${t}.cpp)
     target_link_libraries(gps2vsl_test_${t} gps2vsl_core gtest_main)
@@ -64,4 +65,18 @@ if(CATKIN_ENABLE_TESTING)
       add_test(NAME gps2vsl_fuzz_${f} COMMAND gps2vsl_fuzz_${f} -max_total_time=20 -rss_limit_mb=1024)
     endforeach()
   endif()
+endif()
+
+# Benchmarks: built, never run by ctest.
+find_package(benchmark QUIET)
+if(benchmark_FOUND AND NOT MW_SANITIZE)
+  add_executable(gps2vsl_bench_core bench/bench_core.cpp)
+  target_link_libraries(gps2vsl_bench_core gps2vsl_core benchmark::benchmark)
+  target_compile_definitions(gps2vsl_bench_core PRIVATE GPS2VSL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  set_target_properties(gps2vsl_bench_core PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/gps2vsl)
+endif()
+
+if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
+  add_test(NAME gps2vsl_pytest_feed_server
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_feed_server.py)
 endif()
