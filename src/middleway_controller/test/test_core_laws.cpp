@@ -155,6 +155,24 @@ TEST(PrevailingSpeedEstimator, TimeGoingBackClearsTheWindow) {
   EXPECT_EQ(est.estimate(10.0).num_observations, 1u);
 }
 
+TEST(EgoSpeedHistory, EgoSpeedAtTheRadarStamp) {
+  EgoSpeedHistory h;
+  EXPECT_FALSE(h.at(1.0, 0.5).has_value());
+  h.add(1.00, 20.0);
+  h.add(1.02, 21.0);
+  EXPECT_DOUBLE_EQ(*h.at(1.01, 0.5), 20.5);   // interpolated between the samples around it
+  EXPECT_DOUBLE_EQ(*h.at(1.02, 0.5), 21.0);
+  EXPECT_DOUBLE_EQ(*h.at(1.30, 0.5), 21.0);   // after the newest: the newest, within the gap
+  EXPECT_FALSE(h.at(1.60, 0.5).has_value());  // too far from any sample
+  EXPECT_DOUBLE_EQ(*h.at(0.90, 0.5), 20.0);   // before the oldest: the oldest
+  EXPECT_FALSE(h.add(1.04, std::numeric_limits<double>::quiet_NaN()));
+  h.add(5.00, 30.0);                          // a 4 s hole: no interpolation across it
+  EXPECT_DOUBLE_EQ(*h.at(1.10, 0.5), 21.0);
+  EXPECT_FALSE(h.at(3.00, 0.5).has_value());
+  h.add(2.0, 10.0);                           // time went back: history restarts
+  EXPECT_DOUBLE_EQ(*h.at(2.1, 0.5), 10.0);
+}
+
 // ---------------------------------------------------------------- SpeedSelector
 namespace {
 SpeedSelectorInput engagedInput(double v_pr, double v_vsl, DriveMode mode = DriveMode::kSport,
@@ -371,6 +389,39 @@ TEST(SpeedController, ModeIsCbfExactlyWhenTheBarrierIsBelowTheNominal) {
   in.lead = LeadMeasurement{true, 20.0, -5.0, 1.15};
   in.t_s = 1.15;
   EXPECT_EQ(ctl.step(in).mode, Mode::kDisengaged);
+}
+
+TEST(SpeedController, ModeAtEachBoundary) {
+  SpeedSelector sel;
+  // VSL | Middleway at v_pr - v_offset = v_vsl (normal offset 4)
+  EXPECT_EQ(sel.select(engagedInput(26.0, 22.0, DriveMode::kNormal)).mode, Mode::kVsl);
+  EXPECT_EQ(sel.select(engagedInput(26.0 + 1e-9, 22.0, DriveMode::kNormal)).mode, Mode::kMiddleway);
+  // Normal | VSL: whether a valid VSL exists
+  SpeedSelectorInput no_vsl = engagedInput(26.0, 22.0);
+  no_vsl.v_vsl_mps.reset();
+  EXPECT_EQ(sel.select(no_vsl).mode, Mode::kNormal);
+  // Disengaged | engaged
+  no_vsl.engaged = false;
+  EXPECT_EQ(sel.select(no_vsl).mode, Mode::kDisengaged);
+  // CBF at u_safe = u_nom: not yet (strictly below overrides). At engagement v_ramp = v, so
+  // u_nom = 0, and a lead on the safe set's boundary at equal speed gives u_safe = 0.
+  SpeedControllerConfig cfg;
+  cfg.cbf.collision_barrier = false;
+  SpeedController ctl(cfg);
+  ControlInput in;
+  in.t_s = 3.0;
+  in.engaged = true;
+  in.v_ego_mps = 20.0;
+  in.v_des_mps = 25.0;
+  in.selector_mode = Mode::kVsl;
+  in.lead = LeadMeasurement{true, 55.0, 0.0, 3.0};
+  ControlOutput out = ctl.step(in);
+  EXPECT_DOUBLE_EQ(out.u_nom_mps2, 0.0);
+  EXPECT_DOUBLE_EQ(out.cbf.u_safe_mps2, 0.0);
+  EXPECT_EQ(out.mode, Mode::kVsl);
+  in.lead = LeadMeasurement{true, 55.0 - 1e-6, 0.0, 3.0};
+  ctl.reset();
+  EXPECT_EQ(ctl.step(in).mode, Mode::kCbf);
 }
 
 int main(int argc, char** argv) {

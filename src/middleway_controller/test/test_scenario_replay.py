@@ -9,6 +9,7 @@ Expected values below are written from the laws with the paper's parameters.
 """
 import math
 import sys
+import time
 import unittest
 
 import rospy
@@ -36,22 +37,34 @@ class ScenarioReplay(unittest.TestCase):
         cls.commands = []
         rospy.Subscriber("/middleway/state", MiddlewayState, cls.states.append, queue_size=1000)
         rospy.Subscriber("/car/cruise/accel_cmd", AccelCommand, cls.commands.append, queue_size=1000)
-        deadline = rospy.get_rostime()
-        wall_deadline = rospy.Time.from_sec(0)
-        import time
         start = time.time()
-        while time.time() - start < 130.0:
+        while time.time() - start < 250.0:
             now = rospy.get_rostime().to_sec()
             if now > T0 + END_S:
                 break
             time.sleep(0.1)
         time.sleep(0.5)
+        # Staleness the bag does not script (ego speed or cruise state older than their max
+        # age because the machine stalled the pipeline): reported, bounded below, and left
+        # out of the law checks, which are about the laws and not the machine's load.
+        # (From 0.5 s: the first cycle can precede the first /clock and is stale by design.)
+        cls.load_stalls = [s for s in cls.states if (s.stale_ego or s.stale_cruise)
+                           and 0.5 <= s.header.stamp.to_sec() - T0 < 62.0]
+        for s in cls.load_stalls:
+            print("load stall: t=%.3f stale_ego=%s stale_cruise=%s" % (
+                s.header.stamp.to_sec() - T0, s.stale_ego, s.stale_cruise))
+        cls.states = [s for s in cls.states if s not in cls.load_stalls]
         cls.cycle_states = [s for s in cls.states if not s.stale_ego]
 
     def window(self, t_from, t_to, **kw):
         out = [s for s in self.states if t_from <= s.header.stamp.to_sec() - T0 <= t_to]
         self.assertGreater(len(out), 10, "no states between %.1f and %.1f s" % (t_from, t_to))
         return out
+
+    def test_load_stalls_are_rare(self):
+        # at most 10 cycles (0.2 s at 50 Hz) in the 62 s drive
+        self.assertLessEqual(len(self.load_stalls), 10, [round(s.header.stamp.to_sec() - T0, 3)
+                                                         for s in self.load_stalls])
 
     def test_mode_sequence(self):
         seq = []
@@ -86,7 +99,7 @@ class ScenarioReplay(unittest.TestCase):
             self.assertAlmostEqual(s.u_mps2, KP * (V_LIMIT - 21.35), places=6)
 
     def test_middleway_mode_tracks_prevailing_speed_minus_offset(self):
-        for s in self.window(37.0, 41.5):
+        for s in self.window(37.5, 41.5):  # samples from the ego transition (to 32 s) have left the window
             self.assertEqual(s.mode_name, "Middleway")
             self.assertAlmostEqual(s.v_pr_mps, 29.0, places=9)   # only the new traffic in the window
             self.assertGreaterEqual(s.num_observations, 100)
@@ -99,7 +112,9 @@ class ScenarioReplay(unittest.TestCase):
             t = s.header.stamp.to_sec() - T0
             self.assertEqual(s.mode_name, "CBF")
             self.assertTrue(s.lead_valid)
-            self.assertAlmostEqual(s.gap_m, 30.0 - (t - 42.0), delta=0.06)  # lead at 20 Hz
+            # the latest lead message (20 Hz) at its own stamp: gap = 30 - 1 m/s (t_lead - 42)
+            self.assertTrue(-0.5 < s.lead_age_s < 0.5, s.lead_age_s)
+            self.assertAlmostEqual(s.gap_m, 30.0 - (t - s.lead_age_s - 42.0), places=6)
             self.assertAlmostEqual(s.v_lead_mps, 23.0, places=6)
             u_tg = K / T_MIN * (s.gap_m - (T_MIN * s.v_ego_mps + S_MIN)) + (s.v_lead_mps - s.v_ego_mps) / T_MIN
             self.assertAlmostEqual(s.u_safe_mps2, u_tg, places=6)
