@@ -62,10 +62,17 @@
         args="load can_to_ros/CanReceiverNodelet car_manager" output="$(arg output)">
     <param name="source" value="topic"/>
     <param name="frame_topic" value="/sim/can/frames"/>
+    <param name="powertrain_bus" value="0"/>
+    <param name="radar_bus" value="1"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="accel_command_sender"
         args="load can_to_ros/AccelCommandSenderNodelet car_manager" output="$(arg output)">
     <param name="sink" value="topic"/>
+    <!-- the rest as in launch/vehicle.launch -->
+    <param name="bus" value="0"/>
+    <param name="rate_hz" value="30.0"/>
+    <param name="max_command_age_s" value="0.2"/>
+    <rosparam param="allowed_ids">[835]</rosparam>  <!-- ACC_CONTROL 0x343 only -->
   </node>
 
   <!-- Posted limits: the feed server on the simulation's clock, gps2vsl fetching it. -->
