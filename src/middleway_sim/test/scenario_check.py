@@ -50,7 +50,7 @@ class Scenario(unittest.TestCase):
         start = time.time()
         while not os.path.exists(path) and time.time() - start < timeout and not rospy.is_shutdown():
             # Fail fast when the simulator never started or died (no truth for a long while).
-            if time.time() - start > 45.0 and (not cls.truth or time.time() - cls.last_truth_wall > 20.0):
+            if time.time() - start > 80.0 and (not cls.truth or time.time() - cls.last_truth_wall > 20.0):
                 break
             time.sleep(0.2)
         time.sleep(0.5)  # the file is written in one go; let the last messages arrive

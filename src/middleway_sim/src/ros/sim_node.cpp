@@ -63,7 +63,7 @@ class SimNode {
     pnh_.param("time_factor", time_factor_, 10.0);
     pnh_.param("truth_rate_hz", truth_rate_hz_, 20.0);
     pnh_.param("progress_period_s", progress_period_s_, 30.0);
-    pnh_.param("wait_for_stack_s", wait_for_stack_s_, 30.0);
+    pnh_.param("wait_for_stack_s", wait_for_stack_s_, 60.0);
     pnh_.param("wait_for_controller", wait_for_controller_, true);
     pnh_.param("max_stack_lag_s", max_stack_lag_s_, 0.1);
 
