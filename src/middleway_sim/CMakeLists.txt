@@ -1,0 +1,84 @@
+cmake_minimum_required(VERSION 3.16)
+project(middleway_sim)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs can_to_ros)
+# Debian ships FindGeographicLib.cmake outside the default module path.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+
+add_message_files(FILES SimTruth.msg)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES middleway_sim_core
+  CATKIN_DEPENDS message_runtime std_msgs)
+
+if(MW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ROS-free core: dynamics, I-24 geometry, RDS field, traffic, radar, VSL schedule, driver.
+add_library(middleway_sim_core
+  src/csv.cpp
+  src/longitudinal_dynamics.cpp
+  src/mile_marker_line.cpp
+  src/rds_speed_field.cpp
+  src/leader_profile.cpp
+  src/traffic.cpp
+  src/radar_model.cpp
+  src/vsl_schedule.cpp
+  src/can_emitter.cpp
+  src/simulation.cpp
+  src/drive_summary.cpp)
+target_include_directories(middleway_sim_core PUBLIC include ${GeographicLib_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+target_link_libraries(middleway_sim_core PUBLIC ${GeographicLib_LIBRARIES} ${catkin_LIBRARIES})
+add_dependencies(middleway_sim_core ${catkin_EXPORTED_TARGETS})
+target_compile_options(middleway_sim_core PRIVATE -Wall -Wextra)
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(middleway_sim_core_test
+    test/main.cpp
+    test/test_dynamics.cpp
+    test/test_geometry.cpp
+    test/test_rds_field.cpp
+    test/test_traffic.cpp
+    test/test_radar.cpp
+    test/test_vsl_schedule.cpp
+    test/test_can_emitter.cpp
+    test/test_simulation.cpp
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_compile_definitions(middleway_sim_core_test PRIVATE
+    MW_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+  target_link_libraries(middleway_sim_core_test middleway_sim_core)
+endif()
+
+add_executable(derive_vsl_schedule src/tools/derive_vsl_schedule.cpp)
+target_link_libraries(derive_vsl_schedule middleway_sim_core)
+set_target_properties(derive_vsl_schedule PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(NOT MW_SANITIZE)
+  find_package(catkin REQUIRED COMPONENTS roscpp rosgraph_msgs sensor_msgs can_to_ros
+               middleway_controller message_generation std_msgs)
+  find_package(CURL REQUIRED)
+  add_executable(sim_node src/ros/sim_node.cpp)
+  target_include_directories(sim_node PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(sim_node middleway_sim_core ${catkin_LIBRARIES} CURL::libcurl)
+  add_dependencies(sim_node ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+
+  catkin_install_python(PROGRAMS scripts/drive DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+  if(CATKIN_ENABLE_TESTING)
+    find_package(rostest REQUIRED)
+    # Closed-loop scenarios: the whole stack (launch/sim.launch) through the simulator.
+    foreach(s leader_brake cut_in vsl_drop feed_outage gps_loss radar_dropout stop_and_go)
+      add_rostest(test/scenario_${s}.test)
+    endforeach()
+    # Regression: the stack in replay reproduces the recorded /middleway/state.
+    add_rostest(test/regression_replay.test)
+  endif()
+endif()
