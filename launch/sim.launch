@@ -1,5 +1,5 @@
 <!-- The whole middleway stack driving the virtual RAV4 of middleway_sim, on simulated time.
-     The same nodelets as on the car, with SocketCAN swapped for the simulator's bus:
+     launch/vehicle.launch (the car's launch file) with bus:=sim, i.e. SocketCAN swapped for the simulator's bus:
        can_to_ros receiver  source:=topic  (reads /sim/can/frames instead of can0)
        ACC_CONTROL sender   sink:=topic    (publishes /car/can/tx instead of writing can0)
      plus gps2vsl against the VSL feed server (a derived schedule on ROS time) and the
@@ -56,35 +56,16 @@
     <param name="leader_gap_m" value="$(arg leader_gap)"/>
   </node>
 
-  <!-- Vehicle interface (can_to_ros): the car's nodelets in one manager. -->
-  <node pkg="nodelet" type="nodelet" name="car_manager" args="manager" output="$(arg output)"/>
-  <node pkg="nodelet" type="nodelet" name="can_receiver"
-        args="load can_to_ros/CanReceiverNodelet car_manager" output="$(arg output)">
-    <param name="source" value="topic"/>
-    <param name="frame_topic" value="/sim/can/frames"/>
-    <param name="powertrain_bus" value="0"/>
-    <param name="radar_bus" value="1"/>
-  </node>
-  <node pkg="nodelet" type="nodelet" name="accel_command_sender"
-        args="load can_to_ros/AccelCommandSenderNodelet car_manager" output="$(arg output)">
-    <param name="sink" value="topic"/>
-    <!-- the rest as in launch/vehicle.launch -->
-    <param name="bus" value="0"/>
-    <param name="rate_hz" value="30.0"/>
-    <param name="max_command_age_s" value="0.2"/>
-    <rosparam param="allowed_ids">[835]</rosparam>  <!-- ACC_CONTROL 0x343 only -->
-  </node>
-
-  <!-- Posted limits: the feed server on the simulation's clock, gps2vsl fetching it. -->
+  <!-- Posted limits: the feed server on the simulation's clock (gps2vsl in vehicle.launch fetches it). -->
   <node pkg="gps2vsl" type="vsl_feed_server" name="vsl_feed_server" required="true" output="$(arg output)"
         args="--schedule $(arg schedule) --layout deployed --port $(arg feed_port) --clock ros"/>
-  <node pkg="gps2vsl" type="gps2vsl" name="gps2vsl" output="$(arg output)">
-    <param name="feed_url" value="http://127.0.0.1:$(arg feed_port)/vsl"/>
-    <param name="feed_layout" value="deployed"/>
-  </node>
 
-  <!-- The controller, exactly as on the car. -->
-  <include file="$(find middleway_controller)/launch/middleway.launch">
+  <!-- The car's own launch file, unchanged but for the bus: the receiver reads /sim/can/frames
+       instead of can0/can1 and the ACC_CONTROL sender publishes /car/can/tx instead of writing can0. -->
+  <include file="$(dirname)/vehicle.launch">
+    <arg name="bus" value="sim"/>
+    <arg name="feed_url" value="http://127.0.0.1:$(arg feed_port)/vsl"/>
+    <arg name="feed_layout" value="deployed"/>
     <arg name="output" value="$(arg output)"/>
   </include>
 

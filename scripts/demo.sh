@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# Sets up (scripts/setup.sh), then runs the main job. For now: decode the bundled sample
-# drive log into a bag with can_to_bag and print the bag's summary.
+# Sets up (scripts/setup.sh), then runs the main job: the whole middleway stack drives the
+# virtual RAV4 westbound through the real I-24 morning of 2024-07-08 (traffic from the
+# roadside radar, a derived VSL schedule), headless and faster than real time, and prints the
+# summary next to the deployment's field result.
+#   bash scripts/demo.sh [--rviz] [--out DIR] [--duration S] [other `drive` options]
+# --rviz watches it live (needs a display; without one: xvfb-run -a bash scripts/demo.sh --rviz).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$MW_ROOT"
 bash scripts/setup.sh
 # catkin's setup scripts read unset variables: source them without -u.
 set +u; source "$MW_DEVEL_DIR/setup.bash"; set -u
-out="${1:-$MW_ROOT/out}"
-mkdir -p "$out"
-rosrun can_to_ros can_to_bag "$MW_ROOT/src/can_to_ros/data/sample_drive.candump" "$out/sample_drive.bag"
-rosbag info "$out/sample_drive.bag"
+args=("$@")
+[[ " ${args[*]-} " == *" --out "* ]] || args+=(--out "$MW_ROOT/out/sim_demo")
+exec rosrun middleway_sim demo "${args[@]}"

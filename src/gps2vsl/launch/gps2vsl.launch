@@ -6,9 +6,10 @@
   <arg name="verify_tls" default="true"/>
   <arg name="deployed_topics" default="false"/>
   <arg name="manager" default=""/>
+  <arg name="output" default="screen"/>
   <arg name="params" default="$(find gps2vsl)/launch/gps2vsl_params.yaml"/>
 
-  <node if="$(eval manager == '')" pkg="gps2vsl" type="gps2vsl" name="gps2vsl" output="screen">
+  <node if="$(eval manager == '')" pkg="gps2vsl" type="gps2vsl" name="gps2vsl" output="$(arg output)">
     <rosparam command="load" file="$(arg params)"/>
     <param name="feed_url" value="$(arg feed_url)"/>
     <param name="feed_layout" value="$(arg feed_layout)"/>
@@ -16,7 +17,7 @@
     <param name="deployed_topics" value="$(arg deployed_topics)"/>
   </node>
   <node unless="$(eval manager == '')" pkg="nodelet" type="nodelet" name="gps2vsl"
-        args="load gps2vsl/Gps2VslNodelet $(arg manager)" output="screen">
+        args="load gps2vsl/Gps2VslNodelet $(arg manager)" output="$(arg output)">
     <rosparam command="load" file="$(arg params)"/>
     <param name="feed_url" value="$(arg feed_url)"/>
     <param name="feed_layout" value="$(arg feed_layout)"/>
