@@ -80,5 +80,8 @@ if(NOT MW_SANITIZE)
     endforeach()
     # Regression: the stack in replay reproduces the recorded /middleway/state.
     add_rostest(test/regression_replay.test)
+    # Every committed bag (bags/) still matches the message definitions it is replayed against.
+    add_test(NAME bags_match_message_definitions
+             COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/../../bags/check_bags.py)
   endif()
 endif()
