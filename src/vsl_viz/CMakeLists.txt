@@ -39,7 +39,9 @@ target_compile_options(vsl_viz_core PRIVATE -Wall -Wextra)
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(vsl_viz_core_test test/test_core.cpp)
   target_link_libraries(vsl_viz_core_test vsl_viz_core)
-  target_compile_definitions(vsl_viz_core_test PRIVATE VSL_VIZ_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  # The corridor's tables are gps2vsl's (src/gps2vsl/data), the one copy in the workspace.
+  get_filename_component(VSL_VIZ_CORRIDOR_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../gps2vsl/data" ABSOLUTE)
+  target_compile_definitions(vsl_viz_core_test PRIVATE GPS2VSL_DATA_DIR="${VSL_VIZ_CORRIDOR_DATA}")
 endif()
 
 if(NOT MW_SANITIZE)

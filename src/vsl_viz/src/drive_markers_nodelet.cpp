@@ -96,9 +96,10 @@ class DriveMarkersNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
 
-    const std::string share = ros::package::getPath("vsl_viz");
-    const std::string gantry_path = pnh.param<std::string>("gantry_table", share + "/data/gantries.csv");
-    const std::string road_path = pnh.param<std::string>("mile_marker_line", share + "/data/mile_markers.csv");
+    // The corridor's tables are gps2vsl's (the one copy the whole stack reads).
+    const std::string corridor_data = ros::package::getPath("gps2vsl") + "/data";
+    const std::string gantry_path = pnh.param<std::string>("gantry_table", corridor_data + "/gantries.csv");
+    const std::string road_path = pnh.param<std::string>("mile_marker_line", corridor_data + "/mm_locations.csv");
     const double origin_lat = pnh.param("origin_latitude_deg", kCorridorOriginLatitudeDeg);
     const double origin_lon = pnh.param("origin_longitude_deg", kCorridorOriginLongitudeDeg);
     map_frame_ = std::make_unique<LocalMapFrame>(origin_lat, origin_lon);

@@ -12,7 +12,7 @@
 using namespace vsl_viz;
 
 namespace {
-const std::string kData = VSL_VIZ_DATA_DIR;
+const std::string kData = GPS2VSL_DATA_DIR;  // the corridor tables of gps2vsl
 
 const MarkerSpec* findMarker(const std::vector<MarkerSpec>& ms, const std::string& ns, int id) {
   for (const auto& m : ms)
@@ -135,7 +135,7 @@ TEST(GantryTable, MalformedInputNamesTheLine) {
 
 TEST(MileMarkerLine, PointsNearAreAContiguousRunAroundTheCar) {
   LocalMapFrame frame;
-  const auto line = MileMarkerLine::load(kData + "/mile_markers.csv", frame);
+  const auto line = MileMarkerLine::load(kData + "/mm_locations.csv", frame);
   ASSERT_GT(line.points().size(), 1700u);
   const auto origin = frame.toMap(kCorridorOriginLatitudeDeg, kCorridorOriginLongitudeDeg);
   const auto near = line.pointsNear(origin, 200.0);
@@ -151,7 +151,7 @@ class DriveSceneTest : public ::testing::Test {
   DriveSceneTest()
       : frame_(),
         scene_(DriveScene::Config{}, GantryTable::load(kData + "/gantries.csv", frame_),
-               MileMarkerLine::load(kData + "/mile_markers.csv", frame_)) {}
+               MileMarkerLine::load(kData + "/mm_locations.csv", frame_)) {}
 
   RadarCycleInput radar() const {
     RadarCycleInput r;

@@ -16,6 +16,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 PKG = "vsl_viz"
 PKG_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+GPS2VSL_DATA_DIR = os.path.join(PKG_DIR, "..", "gps2vsl", "data")
 MPH = 3600.0 / 1609.344
 # The palette of include/vsl_viz/drive_scene.h.
 FASTER = (0.10, 0.80, 0.25, 0.9)
@@ -69,10 +70,10 @@ class DriveMarkersFromBag(unittest.TestCase):
                 elif topic == "/gps/fix":
                     cls.fixes.append((t, msg.latitude, msg.longitude))
         cls.end_s = max(t for t, _ in cls.ego)
-        with open(os.path.join(PKG_DIR, "data", "gantries.csv")) as f:
+        with open(os.path.join(GPS2VSL_DATA_DIR, "gantries.csv")) as f:  # the table the node reads
             rows = list(csv.DictReader(f))
         cls.gantry_direction = {int(r["vsl_id"]): r["direction"] for r in rows}
-        cls.gantry_position = {int(r["vsl_id"]): (float(r["latitude_deg"]), float(r["longitude_deg"])) for r in rows}
+        cls.gantry_position = {int(r["vsl_id"]): (float(r["latitude"]), float(r["longitude"])) for r in rows}
 
         rospy.init_node("test_drive_markers")
         cls.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(120))

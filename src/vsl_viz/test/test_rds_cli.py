@@ -17,7 +17,7 @@ sys.path.insert(0, os.path.join(PKG, "src"))
 from vsl_viz import rds  # noqa: E402
 
 SCRIPT = os.path.join(PKG, "scripts", "rds_latency")
-MM_LINE = os.path.join(PKG, "data", "rds", "mm_locations.csv")
+MM_LINE = os.path.join(PKG, "..", "gps2vsl", "data", "mm_locations.csv")  # the corridor line
 REPO = os.path.normpath(os.path.join(PKG, "..", ".."))
 T0 = 1720436430.0
 N_BINS = 40

@@ -1,5 +1,5 @@
-// The I-24 VSL gantries with their true positions (src/vsl_viz/data/gantries.csv, derived from
-// gps2vsl's tables; see data/README.md) and the mile-marker line of the corridor.
+// The I-24 VSL gantries with their true positions and the mile-marker line of the corridor, in
+// the local map frame (read from gps2vsl's data/gantries.csv and data/mm_locations.csv).
 #pragma once
 
 #include <string>
@@ -24,7 +24,7 @@ struct Gantry {
 
 class GantryTable {
  public:
-  // Parses `vsl_id,direction,mile_marker,latitude_deg,longitude_deg` (header line first,
+  // Parses `vsl_id,direction,mile_marker,latitude,longitude` (header line first,
   // direction "e"/"w"). Throws std::runtime_error naming the line on malformed input.
   static GantryTable fromCsv(const std::string& csv_text, const LocalMapFrame& frame);
   static GantryTable load(const std::string& path, const LocalMapFrame& frame);
@@ -44,7 +44,7 @@ class GantryTable {
 // The corridor's mile-marker line (0.01 mile points), drawn as the road under the car.
 class MileMarkerLine {
  public:
-  // Parses `mile_marker,latitude_deg,longitude_deg` (header line first). Throws on bad input.
+  // Parses `mm,latitude,longitude` (header line first, any names). Throws on bad input.
   static MileMarkerLine fromCsv(const std::string& csv_text, const LocalMapFrame& frame);
   static MileMarkerLine load(const std::string& path, const LocalMapFrame& frame);
 

@@ -18,6 +18,7 @@ import sys
 import numpy as np
 
 from . import rds
+from .corridor_data import gps2vsl_data_path
 from .rds import latency_label
 
 # The paper's figures (one trajectory, I-24 westbound, 2023-08-29): std of the error, mph.
@@ -25,16 +26,7 @@ PAPER_STD_MPH = {0.0: 2.35, 60.0: 7.45, 120.0: 10.35, 300.0: 12.91}
 
 
 def default_mm_locations():
-    here = os.path.dirname(os.path.abspath(__file__))
-    cand = os.path.normpath(os.path.join(here, "..", "..", "data", "rds", "mm_locations.csv"))
-    if os.path.exists(cand):
-        return cand
-    try:  # installed layout: ask ROS where the package's share folder is
-        import rospkg
-        return os.path.join(rospkg.RosPack().get_path("vsl_viz"), "data", "rds",
-                            "mm_locations.csv")
-    except Exception:
-        return cand
+    return gps2vsl_data_path("mm_locations.csv")
 
 
 class Progress:
@@ -95,8 +87,8 @@ def build_parser():
     p.add_argument("--vsl-topic", default="/vsl/state")
     p.add_argument("--gps-topic", default="/gps/fix")
     p.add_argument("--mm-locations", default=None,
-                   help="I-24 mile-marker line for /gps/fix (default: the shipped "
-                        "vsl_viz/data/rds/mm_locations.csv)")
+                   help="I-24 mile-marker line for /gps/fix (default: gps2vsl's "
+                        "data/mm_locations.csv)")
     p.add_argument("--no-plots", action="store_true", help="write JSON and CSV only")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     return p
