@@ -4,7 +4,8 @@ project(middleway_sim)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs can_to_ros)
+# gps2vsl: gps2vsl_core's MileMarkerLine is the simulator's I-24 geometry.
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs can_to_ros gps2vsl)
 # Debian ships FindGeographicLib.cmake outside the default module path.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
@@ -26,7 +27,6 @@ endif()
 add_library(middleway_sim_core
   src/csv.cpp
   src/longitudinal_dynamics.cpp
-  src/mile_marker_line.cpp
   src/rds_speed_field.cpp
   src/leader_profile.cpp
   src/traffic.cpp
@@ -44,7 +44,6 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(middleway_sim_core_test
     test/main.cpp
     test/test_dynamics.cpp
-    test/test_geometry.cpp
     test/test_rds_field.cpp
     test/test_traffic.cpp
     test/test_radar.cpp
@@ -52,8 +51,11 @@ if(CATKIN_ENABLE_TESTING)
     test/test_can_emitter.cpp
     test/test_simulation.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  # The corridor's tables are gps2vsl's (src/gps2vsl/data), the one copy in the workspace.
+  get_filename_component(MW_SIM_CORRIDOR_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../gps2vsl/data" ABSOLUTE)
   target_compile_definitions(middleway_sim_core_test PRIVATE
-    MW_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+    MW_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
+    GPS2VSL_DATA_DIR="${MW_SIM_CORRIDOR_DATA}")
   target_link_libraries(middleway_sim_core_test middleway_sim_core)
 endif()
 
@@ -63,7 +65,7 @@ set_target_properties(derive_vsl_schedule PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 
 if(NOT MW_SANITIZE)
   find_package(catkin REQUIRED COMPONENTS roscpp rosgraph_msgs sensor_msgs can_to_ros
-               middleway_controller message_generation std_msgs)
+               middleway_controller message_generation std_msgs gps2vsl)
   find_package(CURL REQUIRED)
   add_executable(sim_node src/ros/sim_node.cpp)
   target_include_directories(sim_node PRIVATE ${catkin_INCLUDE_DIRS})

@@ -6,7 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 option(MW_SANITIZE "Build only the ROS-free core and its tests, with ASan + UBSan" OFF)
 if(MW_SANITIZE)
-  find_package(catkin REQUIRED)
+  find_package(catkin REQUIRED COMPONENTS gps2vsl)  # gps2vsl_core: the corridor tables' reader
 else()
   find_package(catkin REQUIRED COMPONENTS roscpp roslib nodelet pluginlib visualization_msgs sensor_msgs
     geometry_msgs std_msgs tf2 tf2_ros can_to_ros gps2vsl middleway_controller)
@@ -32,8 +32,10 @@ endif()
 # ROS-free core: map frame, heading, gantry table, marker content.
 add_library(vsl_viz_core
   src/local_map_frame.cpp src/heading_estimator.cpp src/gantry_table.cpp src/drive_scene.cpp)
-target_include_directories(vsl_viz_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${GEOGRAPHICLIB_INCLUDE_DIR})
-target_link_libraries(vsl_viz_core PUBLIC ${GEOGRAPHICLIB_LIBRARY})
+target_include_directories(vsl_viz_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${GEOGRAPHICLIB_INCLUDE_DIR}
+  ${gps2vsl_INCLUDE_DIRS})
+# gps2vsl_core (exported by gps2vsl's catkin_package) parses the gantry table and mile-marker line.
+target_link_libraries(vsl_viz_core PUBLIC ${gps2vsl_LIBRARIES} ${GEOGRAPHICLIB_LIBRARY})
 target_compile_options(vsl_viz_core PRIVATE -Wall -Wextra)
 
 if(CATKIN_ENABLE_TESTING)

@@ -1,5 +1,6 @@
 #include "gps2vsl/corridor.hpp"
 
+#include <GeographicLib/Geodesic.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -22,20 +23,29 @@ const char* to_string(Direction d) {
 
 namespace {
 
+std::string trim_blanks(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string::npos) return "";
+  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
+}
+
+// Fields of a CSV line without quotes, CR and surrounding blanks.
 std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> out;
   std::string cur;
   for (char c : line) {
     if (c == ',') {
-      out.push_back(cur);
+      out.push_back(trim_blanks(cur));
       cur.clear();
     } else if (c != '"' && c != '\r') {
       cur.push_back(c);
     }
   }
-  out.push_back(cur);
+  out.push_back(trim_blanks(cur));
   return out;
 }
+
+bool blank_line(const std::string& line) { return line.find_first_not_of(" \t\r") == std::string::npos; }
 
 double to_double(const std::string& s, const std::string& what, int line) {
   std::size_t used = 0;
@@ -48,6 +58,13 @@ double to_double(const std::string& s, const std::string& what, int line) {
   if (used == 0 || used != s.size() || !std::isfinite(v))
     throw std::runtime_error("line " + std::to_string(line) + ": " + what + " '" + s + "' is not a number");
   return v;
+}
+
+LatLon to_lat_lon(const std::string& lat, const std::string& lon, int line) {
+  const LatLon p{to_double(lat, "latitude", line), to_double(lon, "longitude", line)};
+  if (std::abs(p.lat_deg) > 90.0 || std::abs(p.lon_deg) > 180.0)
+    throw std::runtime_error("line " + std::to_string(line) + ": latitude/longitude out of range");
+  return p;
 }
 
 std::ifstream open_or_throw(const std::string& path) {
@@ -77,10 +94,10 @@ MileMarkerLine MileMarkerLine::from_csv(std::istream& in) {
   int n = 1;
   while (std::getline(in, line)) {
     ++n;
-    if (line.empty() || line == "\r") continue;
+    if (blank_line(line)) continue;
     const auto f = split_csv(line);
     if (f.size() < 3) throw std::runtime_error("line " + std::to_string(n) + ": expected mm,latitude,longitude");
-    rows.push_back({to_double(f[0], "mm", n), {to_double(f[1], "latitude", n), to_double(f[2], "longitude", n)}});
+    rows.push_back({to_double(f[0], "mm", n), to_lat_lon(f[1], f[2], n)});
   }
   if (rows.size() < 2) throw std::runtime_error("mile-marker CSV needs at least two rows");
   std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -137,6 +154,23 @@ LatLon MileMarkerLine::position(double mile_marker) const {
   const double w = (mile_marker - mm_[i]) / (mm_[i + 1] - mm_[i]);
   return {pts_[i].lat_deg + w * (pts_[i + 1].lat_deg - pts_[i].lat_deg),
           pts_[i].lon_deg + w * (pts_[i + 1].lon_deg - pts_[i].lon_deg)};
+}
+
+double MileMarkerLine::course_deg(double mile_marker, Direction d) const {
+  // The 0.01 mile of line around mile_marker (the table's spacing), kept inside the line.
+  constexpr double kSpanMm = 0.01;
+  double lo = mile_marker - kSpanMm / 2, hi = mile_marker + kSpanMm / 2;
+  if (lo < mm_.front()) {
+    lo = mm_.front();
+    hi = std::min(mm_.back(), lo + kSpanMm);
+  } else if (hi > mm_.back()) {
+    hi = mm_.back();
+    lo = std::max(mm_.front(), hi - kSpanMm);
+  }
+  const LatLon a = position(d == Direction::West ? hi : lo), b = position(d == Direction::West ? lo : hi);
+  double s12_m = 0, azi1_deg = 0, azi2_deg = 0;
+  GeographicLib::Geodesic::WGS84().Inverse(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg, s12_m, azi1_deg, azi2_deg);
+  return azi1_deg < 0 ? azi1_deg + 360.0 : azi1_deg;
 }
 
 Geofence::Geofence(std::vector<LatLon> polygon) : poly_(std::move(polygon)) {
@@ -199,17 +233,16 @@ GantryMap GantryMap::from_csv(std::istream& in) {
   int n = 1;
   while (std::getline(in, line)) {
     ++n;
-    if (line.empty() || line == "\r") continue;
+    if (blank_line(line)) continue;
     const auto f = split_csv(line);
     if (f.size() < 5)
       throw std::runtime_error("line " + std::to_string(n) + ": expected vsl_id,direction,mile_marker,latitude,longitude");
     Direction d;
-    if (f[1] == "e") d = Direction::East;
-    else if (f[1] == "w") d = Direction::West;
+    if (f[1] == "e" || f[1] == "E") d = Direction::East;
+    else if (f[1] == "w" || f[1] == "W") d = Direction::West;
     else throw std::runtime_error("line " + std::to_string(n) + ": direction '" + f[1] + "' is not e or w");
     const double id = to_double(f[0], "vsl_id", n);
-    out.push_back({static_cast<int>(id), d, to_double(f[2], "mile_marker", n),
-                   {to_double(f[3], "latitude", n), to_double(f[4], "longitude", n)}});
+    out.push_back({static_cast<int>(id), d, to_double(f[2], "mile_marker", n), to_lat_lon(f[3], f[4], n)});
   }
   return GantryMap(std::move(out));
 }

@@ -89,3 +89,71 @@ TEST(Corridor, BadFilesFailWithTheLine) {
   EXPECT_THROW(GantryMap::from_csv(dup), std::runtime_error);
   EXPECT_THROW(MileMarkerLine::from_csv_file("/nonexistent/mm.csv"), std::runtime_error);
 }
+
+TEST(Corridor, TableRowsAreExposedSorted) {
+  std::istringstream in("mm,latitude,longitude\n53.02,36.3,-86.5\n53.0,36.1,-86.7\n53.01, 36.2 ,-86.6\n");
+  const auto line = MileMarkerLine::from_csv(in);
+  ASSERT_EQ(line.mile_markers(), (std::vector<double>{53.0, 53.01, 53.02}));
+  ASSERT_EQ(line.points().size(), 3u);
+  EXPECT_DOUBLE_EQ(line.points()[1].lat_deg, 36.2);
+  EXPECT_DOUBLE_EQ(line.points()[2].lon_deg, -86.5);
+  EXPECT_TRUE(line.contains(53.0));
+  EXPECT_TRUE(line.contains(53.015));
+  EXPECT_FALSE(line.contains(52.999));
+  EXPECT_FALSE(line.contains(53.021));
+}
+
+TEST(Corridor, CourseIsTheGeodesicAzimuthInTheDirectionOfTravel) {
+  const auto line = real_line();
+  auto azimuth = [](const LatLon& a, const LatLon& b) {
+    double s, azi1, azi2;
+    GeographicLib::Geodesic::WGS84().Inverse(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg, s, azi1, azi2);
+    return azi1 < 0 ? azi1 + 360.0 : azi1;
+  };
+  // MM 61 -> 58 runs north-west towards Nashville: westbound heads NW, eastbound SE.
+  const double west = line.course_deg(60.0, Direction::West);
+  EXPECT_GT(west, 270.0);
+  EXPECT_LT(west, 360.0);
+  EXPECT_NEAR(west, azimuth(line.position(60.005), line.position(59.995)), 1e-6);
+  const double east = line.course_deg(60.0, Direction::East);
+  EXPECT_NEAR(east, azimuth(line.position(59.995), line.position(60.005)), 1e-6);
+  EXPECT_NEAR(std::fmod(west - east + 360.0, 360.0), 180.0, 0.01);
+  // It agrees with the road bearing of the projection (a planar bearing) to a small angle.
+  EXPECT_NEAR(east, line.project(line.position(60.0)).road_bearing_rad * 180.0 / kPi, 0.5);
+  // At the line's ends the 0.01 mile lies inside the line; beyond them the course is the end's.
+  const double first = line.first_mile_marker();
+  EXPECT_NEAR(line.course_deg(first, Direction::West), azimuth(line.position(first + 0.01), line.position(first)), 1e-6);
+  EXPECT_DOUBLE_EQ(line.course_deg(first - 1.0, Direction::West), line.course_deg(first, Direction::West));
+  const double last = line.last_mile_marker();
+  EXPECT_NEAR(line.course_deg(last, Direction::East), azimuth(line.position(last - 0.01), line.position(last)), 1e-6);
+}
+
+TEST(Corridor, ParsersRejectOutOfRangePositionsAndAcceptEitherCase) {
+  std::istringstream far("mm,latitude,longitude\n53.0,36.1,-86.7\n53.01,136.1,-86.7\n");
+  try {
+    MileMarkerLine::from_csv(far);
+    FAIL() << "accepted latitude 136.1";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+  }
+  std::istringstream far_gantry("vsl_id,direction,mile_marker,latitude,longitude\n1,e,53.1,36.1,-186.7\n");
+  EXPECT_THROW(GantryMap::from_csv(far_gantry), std::runtime_error);
+  std::istringstream upper("vsl_id,direction,mile_marker,latitude,longitude\n1,E,53.1,36.1,-86.7\n 2 , W ,53.2,36.1,-86.7\n\n");
+  const auto map = GantryMap::from_csv(upper);
+  ASSERT_EQ(map.all().size(), 2u);
+  EXPECT_EQ(map.find(1)->direction, Direction::East);
+  EXPECT_EQ(map.find(2)->direction, Direction::West);
+}
+
+TEST(Corridor, PositionReturnsTableRowsAndInterpolatesLinearlyBetweenThem) {
+  const auto line = real_line();
+  const auto p = line.position(60.98);  // a row of the table
+  EXPECT_NEAR(p.lat_deg, 36.030337778, 1e-9);
+  EXPECT_NEAR(p.lon_deg, -86.638303231, 1e-9);
+  const auto a = line.position(60.98), b = line.position(60.99), m = line.position(60.985);
+  EXPECT_NEAR(m.lat_deg, 0.5 * (a.lat_deg + b.lat_deg), 1e-12);
+  EXPECT_NEAR(m.lon_deg, 0.5 * (a.lon_deg + b.lon_deg), 1e-12);
+  // Clamped beyond the ends.
+  EXPECT_DOUBLE_EQ(line.position(40.0).lat_deg, line.position(line.first_mile_marker()).lat_deg);
+  EXPECT_DOUBLE_EQ(line.position(99.0).lon_deg, line.position(line.last_mile_marker()).lon_deg);
+}

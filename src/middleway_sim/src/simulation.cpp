@@ -229,8 +229,9 @@ StepOutput Simulation::step() {
     fix.speed_mps = ego_.speed_mps();
     fix.valid = line_ && line_->contains(mm) && !event_active("gps_loss");
     if (fix.valid) {
-      fix.position = line_->position(mm);
-      fix.course_deg = line_->westbound_course_deg(mm);
+      const gps2vsl::LatLon p = line_->position(mm);
+      fix.position = {p.lat_deg, p.lon_deg};
+      fix.course_deg = line_->course_deg(mm, gps2vsl::Direction::West);
       if (cfg_.gps_noise_m > 0) {
         std::normal_distribution<double> n(0.0, cfg_.gps_noise_m);
         fix.position.latitude_deg += n(rng_) / 111320.0;

@@ -10,6 +10,7 @@ namespace dbc = can_to_ros::dbc;
 
 namespace {
 const std::string kData = MW_SIM_TEST_DATA;
+const std::string kCorridorData = GPS2VSL_DATA_DIR;  // gps2vsl's corridor tables
 
 can_to_ros::Frame acc(double accel) {
   dbc::AccControl c;
@@ -36,7 +37,7 @@ SimConfig quiet(double start_mm = 61.9) {
 TEST(Simulation, DriverScriptEngagesAndTheCarFollowsAccControl) {
   SimConfig c = quiet();
   c.driver = parse_driver_script("1:mode=eco,1:set=70,2:engage");
-  const auto line = MileMarkerLine::load(kData + "/mm_locations_58_62.csv");
+  const auto line = MileMarkerLine::from_csv_file(kCorridorData + "/mm_locations.csv");
   Simulation sim(c, nullptr, nullptr, &line, {}, {});
   bool saw_engaged_frame = false;
   double v_at_3 = 0;
@@ -78,7 +79,7 @@ TEST(Simulation, WithoutFreshCommandsTheCarDoesNotFollowAStaleOne) {
 TEST(Simulation, GpsFollowsTheRoadAndGoesQuietDuringLoss) {
   SimConfig c = quiet();
   c.events = parse_events("gps_loss@2-4");
-  const auto line = MileMarkerLine::load(kData + "/mm_locations_58_62.csv");
+  const auto line = MileMarkerLine::from_csv_file(kCorridorData + "/mm_locations.csv");
   Simulation sim(c, nullptr, nullptr, &line, {}, {});
   int fixes = 0, valid = 0;
   while (sim.t_s() < 6.0) {
@@ -88,7 +89,7 @@ TEST(Simulation, GpsFollowsTheRoadAndGoesQuietDuringLoss) {
     if (out.gps->valid) {
       ++valid;
       const auto expect = line.position(out.truth.ego_mile_marker);
-      EXPECT_NEAR(out.gps->position.latitude_deg, expect.latitude_deg, 1e-9);
+      EXPECT_NEAR(out.gps->position.latitude_deg, expect.lat_deg, 1e-9);
       EXPECT_GT(out.gps->course_deg, 270.0);
     } else {
       EXPECT_GE(out.gps->t_s, 2.0 - 1e-6);

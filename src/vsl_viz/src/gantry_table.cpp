@@ -1,5 +1,7 @@
 #include "vsl_viz/gantry_table.h"
 
+#include <gps2vsl/corridor.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -8,63 +10,9 @@
 #include <stdexcept>
 
 namespace vsl_viz {
-namespace {
 
-std::vector<std::string> splitCsvLine(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) {
-    // Trim blanks, a trailing CR and quotes.
-    const auto first = field.find_first_not_of(" \t\r\"");
-    const auto last = field.find_last_not_of(" \t\r\"");
-    fields.push_back(first == std::string::npos ? "" : field.substr(first, last - first + 1));
-  }
-  return fields;
-}
-
-double parseNumber(const std::string& text, const std::string& what, int line_no) {
-  try {
-    size_t used = 0;
-    const double value = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(value)) return value;
-  } catch (const std::exception&) {
-  }
-  throw std::runtime_error("line " + std::to_string(line_no) + ": " + what + " is not a number: '" +
-                           text + "'");
-}
-
-// Calls row(fields, line_no) for each data line (the first line is the header).
-template <typename Row>
-void forEachRow(const std::string& csv_text, size_t expected_fields, Row row) {
-  std::istringstream in(csv_text);
-  std::string line;
-  int line_no = 0;
-  bool header = true;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    if (header) {
-      header = false;
-      continue;
-    }
-    const auto fields = splitCsvLine(line);
-    if (fields.size() != expected_fields) {
-      throw std::runtime_error("line " + std::to_string(line_no) + ": expected " +
-                               std::to_string(expected_fields) + " fields, got " +
-                               std::to_string(fields.size()));
-    }
-    row(fields, line_no);
-  }
-}
-
-void checkLatLon(double latitude_deg, double longitude_deg, int line_no) {
-  if (std::abs(latitude_deg) > 90.0 || std::abs(longitude_deg) > 180.0) {
-    throw std::runtime_error("line " + std::to_string(line_no) + ": latitude/longitude out of range");
-  }
-}
-
-}  // namespace
+// The tables are parsed by gps2vsl_core (one reader for the corridor data of the whole stack);
+// this file places them in the local map frame.
 
 std::string readTextFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -75,29 +23,20 @@ std::string readTextFile(const std::string& path) {
 }
 
 GantryTable GantryTable::fromCsv(const std::string& csv_text, const LocalMapFrame& frame) {
+  std::istringstream in(csv_text);
+  const auto map = gps2vsl::GantryMap::from_csv(in);
+  if (map.all().empty()) throw std::runtime_error("gantry table has no rows");
   GantryTable table;
-  forEachRow(csv_text, 5, [&](const std::vector<std::string>& f, int line_no) {
+  for (const auto& src : map.all()) {
     Gantry g;
-    g.vsl_id = static_cast<int>(parseNumber(f[0], "vsl_id", line_no));
-    if (f[1] == "e" || f[1] == "E") {
-      g.direction = TravelDirection::kEast;
-    } else if (f[1] == "w" || f[1] == "W") {
-      g.direction = TravelDirection::kWest;
-    } else {
-      throw std::runtime_error("line " + std::to_string(line_no) + ": direction must be e or w, got '" +
-                               f[1] + "'");
-    }
-    g.mile_marker = parseNumber(f[2], "mile_marker", line_no);
-    g.latitude_deg = parseNumber(f[3], "latitude_deg", line_no);
-    g.longitude_deg = parseNumber(f[4], "longitude_deg", line_no);
-    checkLatLon(g.latitude_deg, g.longitude_deg, line_no);
-    if (table.find(g.vsl_id)) {
-      throw std::runtime_error("line " + std::to_string(line_no) + ": duplicate vsl_id " + f[0]);
-    }
+    g.vsl_id = src.id;
+    g.direction = src.direction == gps2vsl::Direction::East ? TravelDirection::kEast : TravelDirection::kWest;
+    g.mile_marker = src.mile_marker;
+    g.latitude_deg = src.position.lat_deg;
+    g.longitude_deg = src.position.lon_deg;
     g.map_m = frame.toMap(g.latitude_deg, g.longitude_deg);
     table.gantries_.push_back(g);
-  });
-  if (table.gantries_.empty()) throw std::runtime_error("gantry table has no rows");
+  }
   return table;
 }
 
@@ -132,21 +71,11 @@ std::vector<const Gantry*> GantryTable::near(const Eigen::Vector3d& car_map_m, d
 }
 
 MileMarkerLine MileMarkerLine::fromCsv(const std::string& csv_text, const LocalMapFrame& frame) {
-  std::vector<std::pair<double, Eigen::Vector3d>> rows;
-  forEachRow(csv_text, 3, [&](const std::vector<std::string>& f, int line_no) {
-    const double mm = parseNumber(f[0], "mile_marker", line_no);
-    const double lat = parseNumber(f[1], "latitude_deg", line_no);
-    const double lon = parseNumber(f[2], "longitude_deg", line_no);
-    checkLatLon(lat, lon, line_no);
-    rows.emplace_back(mm, frame.toMap(lat, lon));
-  });
-  if (rows.size() < 2) throw std::runtime_error("mile-marker line needs at least 2 rows");
-  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::istringstream in(csv_text);
+  const auto table = gps2vsl::MileMarkerLine::from_csv(in);  // sorted by mile marker
   MileMarkerLine line;
-  for (const auto& r : rows) {
-    line.mile_markers_.push_back(r.first);
-    line.points_m_.push_back(r.second);
-  }
+  line.mile_markers_ = table.mile_markers();
+  for (const auto& p : table.points()) line.points_m_.push_back(frame.toMap(p.lat_deg, p.lon_deg));
   return line;
 }
 

@@ -34,15 +34,24 @@ class MileMarkerLine {
     double road_bearing_rad;  // bearing of increasing mile marker there, clockwise from north
   };
 
-  // CSV `mm,latitude,longitude` with a header row, any order of rows. Throws on bad input.
+  // CSV `mm,latitude,longitude` with a header row, any order of rows. Throws on bad input
+  // (a non-number, latitude/longitude out of range, a duplicate mile marker, < 2 rows).
   static MileMarkerLine from_csv(std::istream& in);
   static MileMarkerLine from_csv_file(const std::string& path);
 
   Projection project(const LatLon& p) const;
   LatLon position(double mile_marker) const;  // clamped to the line's ends
+  // Course over ground (degrees clockwise from north, [0, 360)) of a car driving in direction d
+  // (East: towards higher mile markers, West: lower) at mile_marker: the geodesic azimuth
+  // along the 0.01 mile of line centred there (shifted inside the line at its ends).
+  double course_deg(double mile_marker, Direction d) const;
+  bool contains(double mile_marker) const { return mile_marker >= mm_.front() && mile_marker <= mm_.back(); }
   double first_mile_marker() const { return mm_.front(); }
   double last_mile_marker() const { return mm_.back(); }
   std::size_t size() const { return mm_.size(); }
+  // The table's rows, sorted by mile marker.
+  const std::vector<double>& mile_markers() const { return mm_; }
+  const std::vector<LatLon>& points() const { return pts_; }
 
  private:
   MileMarkerLine(std::vector<double> mm, std::vector<LatLon> pts);
@@ -77,7 +86,8 @@ struct Gantry {
 class GantryMap {
  public:
   explicit GantryMap(std::vector<Gantry> gantries);
-  // CSV `vsl_id,direction,mile_marker,latitude,longitude` (data/gantries.csv). Throws on bad input.
+  // CSV `vsl_id,direction,mile_marker,latitude,longitude` (data/gantries.csv), direction e/w
+  // (either case). Throws on bad input, naming the line.
   static GantryMap from_csv(std::istream& in);
   static GantryMap from_csv_file(const std::string& path);
   const std::vector<Gantry>& all() const { return gantries_; }

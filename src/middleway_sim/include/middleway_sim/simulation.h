@@ -7,15 +7,25 @@
 #include <string>
 #include <vector>
 
+#include <gps2vsl/corridor.hpp>
+
 #include "middleway_sim/can_emitter.h"
 #include "middleway_sim/leader_profile.h"
 #include "middleway_sim/longitudinal_dynamics.h"
-#include "middleway_sim/mile_marker_line.h"
 #include "middleway_sim/radar_model.h"
 #include "middleway_sim/traffic.h"
 #include "middleway_sim/vsl_schedule.h"
 
 namespace middleway_sim {
+
+// The I-24 centreline (mile marker -> latitude/longitude, course) is gps2vsl's, read from its
+// data/mm_locations.csv: mile markers grow eastward, so a westbound car's mile marker decreases.
+using MileMarkerLine = gps2vsl::MileMarkerLine;
+
+struct GeoPoint {
+  double latitude_deg = 0.0;
+  double longitude_deg = 0.0;
+};
 
 // The scripted driver: "T:engage", "T:brake" (disengages), "T:set=70" (set speed, mph),
 // "T:mode=sport|normal|eco", comma separated, e.g. "3:mode=normal,3:set=75,5:engage".

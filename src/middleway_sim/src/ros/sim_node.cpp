@@ -90,7 +90,7 @@ class SimNode {
       if (!rds_path.empty()) field_ = std::make_unique<ms::RdsSpeedField>(ms::RdsSpeedField::load(rds_path));
       if (cfg.traffic && !field_) throw std::runtime_error("traffic needs ~rds");
       if (!leader_path.empty()) leader_ = std::make_unique<ms::LeaderProfile>(ms::LeaderProfile::load(leader_path));
-      if (!mm_path.empty()) line_ = std::make_unique<ms::MileMarkerLine>(ms::MileMarkerLine::load(mm_path));
+      if (!mm_path.empty()) line_ = std::make_unique<ms::MileMarkerLine>(ms::MileMarkerLine::from_csv_file(mm_path));
       std::vector<ms::Gantry> gantries;
       if (!gantries_path.empty()) gantries = ms::load_westbound_gantries(gantries_path);
       std::vector<ms::VslChange> schedule;

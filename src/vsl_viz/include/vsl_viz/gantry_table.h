@@ -1,5 +1,6 @@
 // The I-24 VSL gantries with their true positions and the mile-marker line of the corridor, in
-// the local map frame (read from gps2vsl's data/gantries.csv and data/mm_locations.csv).
+// the local map frame (read from gps2vsl's data/gantries.csv and data/mm_locations.csv, parsed
+// by gps2vsl_core's GantryMap and MileMarkerLine).
 #pragma once
 
 #include <string>
@@ -25,7 +26,8 @@ struct Gantry {
 class GantryTable {
  public:
   // Parses `vsl_id,direction,mile_marker,latitude,longitude` (header line first,
-  // direction "e"/"w"). Throws std::runtime_error naming the line on malformed input.
+  // direction "e"/"w") with gps2vsl::GantryMap. Throws std::runtime_error naming the line on
+  // malformed input, and on a table without rows.
   static GantryTable fromCsv(const std::string& csv_text, const LocalMapFrame& frame);
   static GantryTable load(const std::string& path, const LocalMapFrame& frame);
 
@@ -44,7 +46,8 @@ class GantryTable {
 // The corridor's mile-marker line (0.01 mile points), drawn as the road under the car.
 class MileMarkerLine {
  public:
-  // Parses `mm,latitude,longitude` (header line first, any names). Throws on bad input.
+  // Parses `mm,latitude,longitude` (header line first) with gps2vsl::MileMarkerLine. Throws
+  // on bad input.
   static MileMarkerLine fromCsv(const std::string& csv_text, const LocalMapFrame& frame);
   static MileMarkerLine load(const std::string& path, const LocalMapFrame& frame);
 
