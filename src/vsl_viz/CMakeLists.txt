@@ -35,7 +35,14 @@ add_library(vsl_viz_core
 target_include_directories(vsl_viz_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${GEOGRAPHICLIB_INCLUDE_DIR}
   ${gps2vsl_INCLUDE_DIRS})
 # gps2vsl_core (exported by gps2vsl's catkin_package) parses the gantry table and mile-marker line.
-target_link_libraries(vsl_viz_core PUBLIC ${gps2vsl_LIBRARIES} ${GEOGRAPHICLIB_LIBRARY})
+# The target itself when gps2vsl is in this workspace: ${gps2vsl_LIBRARIES} would also bring
+# the message runtime's libraries into this ROS-free core.
+if(TARGET gps2vsl_core)
+  set(vsl_viz_gps2vsl_core gps2vsl_core)
+else()
+  set(vsl_viz_gps2vsl_core ${gps2vsl_LIBRARIES})
+endif()
+target_link_libraries(vsl_viz_core PUBLIC ${vsl_viz_gps2vsl_core} ${GEOGRAPHICLIB_LIBRARY})
 target_compile_options(vsl_viz_core PRIVATE -Wall -Wextra)
 
 if(CATKIN_ENABLE_TESTING)
