@@ -6,7 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 option(MW_SANITIZE "Build only the ROS-free core and its tests, with ASan + UBSan" OFF)
 if(MW_SANITIZE)
-  find_package(catkin REQUIRED)
+  find_package(catkin REQUIRED COMPONENTS gps2vsl)  # gps2vsl_core: the corridor tables' reader
 else()
   find_package(catkin REQUIRED COMPONENTS roscpp roslib nodelet pluginlib visualization_msgs sensor_msgs
     geometry_msgs std_msgs tf2 tf2_ros can_to_ros gps2vsl middleway_controller)
@@ -32,14 +32,25 @@ endif()
 # ROS-free core: map frame, heading, gantry table, marker content.
 add_library(vsl_viz_core
   src/local_map_frame.cpp src/heading_estimator.cpp src/gantry_table.cpp src/drive_scene.cpp)
-target_include_directories(vsl_viz_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${GEOGRAPHICLIB_INCLUDE_DIR})
-target_link_libraries(vsl_viz_core PUBLIC ${GEOGRAPHICLIB_LIBRARY})
+target_include_directories(vsl_viz_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${GEOGRAPHICLIB_INCLUDE_DIR}
+  ${gps2vsl_INCLUDE_DIRS})
+# gps2vsl_core (exported by gps2vsl's catkin_package) parses the gantry table and mile-marker line.
+# The target itself when gps2vsl is in this workspace: ${gps2vsl_LIBRARIES} would also bring
+# the message runtime's libraries into this ROS-free core.
+if(TARGET gps2vsl_core)
+  set(vsl_viz_gps2vsl_core gps2vsl_core)
+else()
+  set(vsl_viz_gps2vsl_core ${gps2vsl_LIBRARIES})
+endif()
+target_link_libraries(vsl_viz_core PUBLIC ${vsl_viz_gps2vsl_core} ${GEOGRAPHICLIB_LIBRARY})
 target_compile_options(vsl_viz_core PRIVATE -Wall -Wextra)
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(vsl_viz_core_test test/test_core.cpp)
   target_link_libraries(vsl_viz_core_test vsl_viz_core)
-  target_compile_definitions(vsl_viz_core_test PRIVATE VSL_VIZ_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  # The corridor's tables are gps2vsl's (src/gps2vsl/data), the one copy in the workspace.
+  get_filename_component(VSL_VIZ_CORRIDOR_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../gps2vsl/data" ABSOLUTE)
+  target_compile_definitions(vsl_viz_core_test PRIVATE GPS2VSL_DATA_DIR="${VSL_VIZ_CORRIDOR_DATA}")
 endif()
 
 if(NOT MW_SANITIZE)
