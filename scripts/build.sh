@@ -14,10 +14,25 @@ args=(--source "$MW_ROOT" --build "$MW_BUILD_DIR" -DCATKIN_DEVEL_PREFIX="$MW_DEV
       -DMW_PYTHON="$MW_VENV/bin/python" -DMW_DBC_CACHE="$MW_CACHE/dbc" ${MW_CMAKE_ARGS:-})
 jobs="-j$(nproc)"
 mw_log "building ($MW_BUILD_DIR)"
-env -u CMAKE_PREFIX_PATH -u ROS_PACKAGE_PATH -u PYTHONPATH -u LD_LIBRARY_PATH \
-  catkin_make "${args[@]}" "$jobs" "$@" > "$MW_BUILD_ROOT/.build.log" 2>&1 || {
-  tail -60 "$MW_BUILD_ROOT/.build.log"; mw_log "build failed; full log: $MW_BUILD_ROOT/.build.log"; exit 1; }
-env -u CMAKE_PREFIX_PATH -u ROS_PACKAGE_PATH -u PYTHONPATH -u LD_LIBRARY_PATH \
-  catkin_make "${args[@]}" "$jobs" tests >> "$MW_BUILD_ROOT/.build.log" 2>&1 || {
-  tail -60 "$MW_BUILD_ROOT/.build.log"; mw_log "building tests failed; full log: $MW_BUILD_ROOT/.build.log"; exit 1; }
+# run_catkin TARGET...: catkin_make outside any sourced environment, output to the build log.
+# A compiler that crashes (gcc's "internal compiler error", seen once here on a file that
+# builds fine every other time) gets one retry; a real compile error fails at once.
+run_catkin() {
+  local log="$MW_BUILD_ROOT/.build.log" attempt
+  for attempt in 1 2; do
+    if env -u CMAKE_PREFIX_PATH -u ROS_PACKAGE_PATH -u PYTHONPATH -u LD_LIBRARY_PATH \
+         catkin_make "${args[@]}" "$jobs" "$@" >> "$log" 2>&1; then
+      return 0
+    fi
+    if [ "$attempt" = 1 ] && grep -q "internal compiler error" "$log"; then
+      mw_log "the compiler crashed (internal compiler error); retrying once"
+      sed -i 's/internal compiler error/internal compiler error (retried)/' "$log"
+      continue
+    fi
+    tail -60 "$log"; mw_log "build failed; full log: $log"; return 1
+  done
+}
+: > "$MW_BUILD_ROOT/.build.log"
+run_catkin || exit 1
+run_catkin tests || exit 1
 mw_log "build ok"
