@@ -20,7 +20,6 @@
 #include <sstream>
 
 namespace can_to_ros {
-namespace {
 
 double monotonicNow_s() {
   timespec ts{};
@@ -33,6 +32,8 @@ double realtimeNow_s() {
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+
+namespace {
 
 std::string errnoText(int err) {
   if (err == EAFNOSUPPORT) return "this kernel has no SocketCAN (AF_CAN not supported)";

@@ -56,16 +56,6 @@ using namespace can_to_ros;
 
 namespace {
 
-double realNow() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-double monoNow() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 double threadCpu_s() {
   rusage u{};
   getrusage(RUSAGE_THREAD, &u);
@@ -275,18 +265,18 @@ int runBus(const std::string& iface, double rate, double seconds) {
   std::vector<double> latency_s;
   latency_s.reserve(static_cast<size_t>(rate * seconds * 1.2));
   // 1 s warm-up, then the measured window.
-  const double t_start = monoNow();
-  while (monoNow() - t_start < 1.0) {
+  const double t_start = monotonicNow_s();
+  while (monotonicNow_s() - t_start < 1.0) {
     if (src.read(&f, 0.1) == ReadStatus::kFrame) p.run(f);
   }
   const uint64_t frames0 = src.counters().frames, sent0 = sent;
-  const double c0 = threadCpu_s(), w0 = monoNow();
-  while (monoNow() - w0 < seconds) {
+  const double c0 = threadCpu_s(), w0 = monotonicNow_s();
+  while (monotonicNow_s() - w0 < seconds) {
     if (src.read(&f, 0.1) != ReadStatus::kFrame) continue;
     p.run(f);
-    latency_s.push_back(realNow() - f.stamp_s);
+    latency_s.push_back(realtimeNow_s() - f.stamp_s);
   }
-  const double cpu = threadCpu_s() - c0, wall = monoNow() - w0;
+  const double cpu = threadCpu_s() - c0, wall = monotonicNow_s() - w0;
   const uint64_t frames = src.counters().frames - frames0, gen_sent = sent - sent0;
   stop = true;
   gen.join();
@@ -324,8 +314,8 @@ int runPublish(int argc, char** argv, double rate, double seconds) {
   // Wait for the subscriber (on rx: recording every frame; on state: a controller).
   const std::string wait_for = arg(argc, argv, "--wait-for", "rx");
   ros::Publisher* waited = wait_for == "state" ? &pubs.state : &pubs.rx;
-  const double give_up = monoNow() + 20;
-  while (waited->getNumSubscribers() == 0 && monoNow() < give_up) usleep(50000);
+  const double give_up = monotonicNow_s() + 20;
+  while (waited->getNumSubscribers() == 0 && monotonicNow_s() < give_up) usleep(50000);
   if (waited->getNumSubscribers() == 0) {
     std::fprintf(stderr, "socketcan_bench publish: no subscriber on %s\n", waited->getTopic().c_str());
     return 1;
@@ -340,12 +330,12 @@ int runPublish(int argc, char** argv, double rate, double seconds) {
   uint64_t frames = 0;
   timespec wake{};
   clock_gettime(CLOCK_MONOTONIC, &wake);
-  const double c0 = processCpu_s(), w0 = monoNow();
-  while (monoNow() - w0 < seconds) {
+  const double c0 = processCpu_s(), w0 = monotonicNow_s();
+  while (monotonicNow_s() - w0 < seconds) {
     owed += per_tick;
     while (owed >= 1.0) {
       Frame f = mix[k++ % mix.size()];
-      f.stamp_s = realNow();  // stands in for the kernel receive stamp
+      f.stamp_s = realtimeNow_s();  // stands in for the kernel receive stamp
       p.run(f);
       ++frames;
       owed -= 1.0;
@@ -354,7 +344,7 @@ int runPublish(int argc, char** argv, double rate, double seconds) {
     if (wake.tv_nsec >= 1000000000L) wake.tv_nsec -= 1000000000L, ++wake.tv_sec;
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
   }
-  const double cpu = processCpu_s() - c0, wall = monoNow() - w0;
+  const double cpu = processCpu_s() - c0, wall = monotonicNow_s() - w0;
   std::printf("{\"mode\":\"publish\",\"subscribed\":\"%s\",\"frames_per_s\":%.0f,\"seconds\":%.2f,"
               "\"process_cpu_share_of_one_core\":%.4f,\"cpu_ns_per_frame\":%.1f,\"typed_messages\":%llu}\n",
               waited->getTopic().c_str(), frames / wall, wall, cpu / wall, 1e9 * cpu / std::max<uint64_t>(frames, 1),
@@ -372,9 +362,9 @@ int runSubscribe(int argc, char** argv, double seconds) {
   latency_s.reserve(200000);
   double first = 0;
   auto record = [&](const ros::Time& stamp) {
-    const double now = realNow();
-    if (first == 0) first = monoNow();
-    if (monoNow() - first > 0.5) latency_s.push_back(now - stamp.toSec());
+    const double now = realtimeNow_s();
+    if (first == 0) first = monotonicNow_s();
+    if (monotonicNow_s() - first > 0.5) latency_s.push_back(now - stamp.toSec());
   };
   ros::Subscriber sub;
   if (arg(argc, argv, "--topic", "rx") == "state") {
@@ -388,8 +378,8 @@ int runSubscribe(int argc, char** argv, double seconds) {
   }
   ros::AsyncSpinner spinner(1);  // callbacks as soon as they arrive (no polling delay)
   spinner.start();
-  const double end = monoNow() + seconds;
-  while (ros::ok() && monoNow() < end) usleep(100000);
+  const double end = monotonicNow_s() + seconds;
+  while (ros::ok() && monotonicNow_s() < end) usleep(100000);
   spinner.stop();
   std::printf("{\"mode\":\"subscribe\",\"messages\":%zu,\"latency_p50_ms\":%.4f,"
               "\"latency_p99_ms\":%.4f,\"latency_max_ms\":%.4f}\n",

@@ -42,16 +42,6 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void onSignal(int) { g_stop = 1; }
 
-double monoNow() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-double realNow() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 int usage(const std::string& why) {
   std::cerr << "socketcan_bridge: " << why << "\n"
@@ -105,11 +95,11 @@ int runRx(const Args& a) {
   if (!parseCanIdList(a.ids, &o.id_filter, &err)) return usage(err);
   SocketCanSource src(o);
   const CompiledDbc& dbc = compiledDbcs().front();  // the project's DBC
-  const double t_end = a.duration_s > 0 ? monoNow() + a.duration_s : INFINITY;
+  const double t_end = a.duration_s > 0 ? monotonicNow_s() + a.duration_s : INFINITY;
   std::string last_status;
   long n = 0;
   Frame f;
-  while (!g_stop && (a.count < 0 || n < a.count) && monoNow() < t_end) {
+  while (!g_stop && (a.count < 0 || n < a.count) && monotonicNow_s() < t_end) {
     const ReadStatus st = src.read(&f, 0.1);
     if (src.status() != last_status) {
       last_status = src.status();
@@ -117,7 +107,7 @@ int runRx(const Args& a) {
       std::cerr << "socketcan_bridge: " << last_status << "\n";
     }
     if (st != ReadStatus::kFrame) continue;
-    const double now = realNow();
+    const double now = realtimeNow_s();
     // Decoded by the generated codec: name, signals (physical values), checksum_ok.
     std::string decoded;
     frameToJson(dbc, f, &decoded);
@@ -200,7 +190,7 @@ int runTx(const Args& a) {
   if (!std::isfinite(t_end)) return usage("script needs an '<t_s> end' line");
 
   const double period = 1.0 / a.rate_hz;
-  const double t0 = monoNow();
+  const double t0 = monotonicNow_s();
   size_t next_event = 0;
   bool cruise = false;
   bool have_cruise = false;
@@ -210,7 +200,7 @@ int runTx(const Args& a) {
   timespec wake{};
   clock_gettime(CLOCK_MONOTONIC, &wake);
   while (!g_stop) {
-    const double t = monoNow() - t0;
+    const double t = monotonicNow_s() - t0;
     if (t >= t_end) break;
     while (next_event < events.size() && events[next_event].t_s <= t) {
       const ScriptEvent& e = events[next_event++];

@@ -13,12 +13,6 @@
 namespace can_to_ros {
 namespace {
 
-double monoNow_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 void addBus(const std::string& prefix, const SocketCanSource::Snapshot& s,
             std::vector<std::pair<std::string, std::string>>* v) {
   const SocketCanRxCounters& c = s.counters;
@@ -53,7 +47,7 @@ std::string SocketCanBusSet::describe() const {
 }
 
 ReadStatus SocketCanBusSet::read(Frame* frame, double timeout_s) {
-  const double deadline = monoNow_s() + std::max(0.0, timeout_s);
+  const double deadline = monotonicNow_s() + std::max(0.0, timeout_s);
   std::vector<pollfd> fds(buses_.size());
   for (;;) {
     // Drain the buses the last poll found readable, round robin; a non-blocking read of a
@@ -67,7 +61,7 @@ ReadStatus SocketCanBusSet::read(Frame* frame, double timeout_s) {
       }
       ready_[i] = false;
     }
-    const double left = deadline - monoNow_s();
+    const double left = deadline - monotonicNow_s();
     if (left <= 0) return ReadStatus::kTimeout;
     bool any_down = false;
     for (size_t i = 0; i < buses_.size(); ++i) {

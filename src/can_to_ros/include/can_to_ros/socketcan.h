@@ -17,6 +17,10 @@
 
 namespace can_to_ros {
 
+// Device-side clocks (reconnect back-off, benchmarks; kernel stamps are CLOCK_REALTIME), seconds.
+double monotonicNow_s();
+double realtimeNow_s();
+
 struct SocketCanOptions {
   std::string iface = "can0";
   uint8_t bus = 0;                    // bus index written into every Frame
