@@ -4,6 +4,9 @@ Header header
 uint8 DIRECTION_UNKNOWN = 0
 uint8 DIRECTION_EAST = 1
 uint8 DIRECTION_WEST = 2
+# Unit constants for Python (C++: middleway_common/units.h; gps2vsl static_asserts they agree).
+float64 MPS_PER_MPH = 0.44704
+float64 METERS_PER_MILE = 1609.344
 bool in_corridor               # inside the I-24 SMART corridor polygon
 uint8 direction                # direction of travel from the GPS track
 int32 gantry_id                # the relevant gantry (vsl_id of the gantry table), -1 when none

@@ -6,6 +6,10 @@ uint8 MODE_NORMAL = 1      # engaged, no valid VSL (outside the corridor or feed
 uint8 MODE_VSL = 2         # v_des is the posted limit
 uint8 MODE_MIDDLEWAY = 3   # v_pr - v_offset above the posted limit
 uint8 MODE_CBF = 4         # u_safe < u_nom: the barrier overrides the others
+# The paper's figure rule (ego speed against the posted limit v_gr): below v_gr - tol is
+# CBF-Mode, within tol of v_gr is VSL-Mode, above v_gr + tol is Middleway-Mode. 1 mph: the
+# resolution of the cluster's speed display and of the posted limit itself.
+float64 PAPER_RULE_TOLERANCE_MPS = 0.44704
 uint8 mode
 string mode_name
 bool engaged
@@ -39,3 +43,8 @@ bool lead_stale_propagated # the lead used was propagated from a stale measureme
 uint64 rejected_nonfinite  # inputs rejected for NaN/Inf since start (all inputs of the pipeline)
 float64 pipeline_latency_s # wall time from the triggering VehicleState reaching the selector to this publication
 float64 lead_age_s         # cycle time minus the stamp of the lead measurement used (NaN when none)
+# --- forward-collision warning and hold-back (issue 12) ---
+bool fcw                   # forward-collision warning / take-over request: the barrier cannot hold within the car's authority
+string fcw_reason          # empty when no warning
+bool hold_back             # lead information stale or never received: do not accelerate (not the barrier acting on a lead)
+string hold_back_reason    # empty when not holding back
