@@ -10,6 +10,7 @@ touch "$MW_BUILD_DIR/CATKIN_IGNORE" "$MW_DEVEL_DIR/CATKIN_IGNORE"
 # Always the same catkin_make arguments, never from a sourced shell: a change of arguments
 # reconfigures, and a reconfigure from a sourced shell snapshots an empty environment.
 args=(--source "$MW_ROOT" --build "$MW_BUILD_DIR" -DCATKIN_DEVEL_PREFIX="$MW_DEVEL_DIR"
+      -DCMAKE_INSTALL_PREFIX="$MW_BUILD_ROOT/install"
       -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE="${MW_BUILD_TYPE:-RelWithDebInfo}"
       -DMW_PYTHON="$MW_VENV/bin/python" -DMW_DBC_CACHE="$MW_CACHE/dbc" ${MW_CMAKE_ARGS:-})
 jobs="-j$(nproc)"
@@ -35,4 +36,9 @@ run_catkin() {
 : > "$MW_BUILD_ROOT/.build.log"
 run_catkin || exit 1
 run_catkin tests || exit 1
+# MW_INSTALL=1: also install (to $MW_BUILD_ROOT/install) from the same build tree: no recompile.
+if [ "${MW_INSTALL:-0}" = 1 ]; then
+  run_catkin install || exit 1
+  mw_log "installed ($MW_BUILD_ROOT/install)"
+fi
 mw_log "build ok"

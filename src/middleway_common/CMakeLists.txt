@@ -46,8 +46,13 @@ endif()
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(FILES cmake/middleway_add_nodelet_node.cmake cmake/nodelet_node_main.cpp.in DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/cmake)
 # The workspace's launch/ and bags/ (symlinks here in the source tree) as real folders.
-install(DIRECTORY launch/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/launch)
-install(DIRECTORY bags/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/bags
+# install(DIRECTORY) would copy the symlinks themselves: install what they point to.
+get_filename_component(mw_launch_dir "${PROJECT_SOURCE_DIR}/launch" REALPATH)
+get_filename_component(mw_bags_dir "${PROJECT_SOURCE_DIR}/bags" REALPATH)
+#catkin_lint: ignore_once external_directory
+install(DIRECTORY ${mw_launch_dir}/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/launch)
+#catkin_lint: ignore_once external_directory
+install(DIRECTORY ${mw_bags_dir}/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/bags
   FILES_MATCHING PATTERN "*.bag" PATTERN "README.md")
 
 if(CATKIN_ENABLE_TESTING)
