@@ -7,6 +7,7 @@ cd "$MW_ROOT"
 # devel python folder first, or rospy nodes under rostest cannot import our messages.
 mkdir -p "$MW_BUILD_DIR" "$MW_DEVEL_DIR/lib/python3/dist-packages"
 touch "$MW_BUILD_DIR/CATKIN_IGNORE" "$MW_DEVEL_DIR/CATKIN_IGNORE"
+[ ! -d "$MW_BUILD_ROOT/install" ] || touch "$MW_BUILD_ROOT/install/CATKIN_IGNORE"
 # Always the same catkin_make arguments, never from a sourced shell: a change of arguments
 # reconfigures, and a reconfigure from a sourced shell snapshots an empty environment.
 args=(--source "$MW_ROOT" --build "$MW_BUILD_DIR" -DCATKIN_DEVEL_PREFIX="$MW_DEVEL_DIR"
@@ -38,6 +39,8 @@ run_catkin || exit 1
 run_catkin tests || exit 1
 # MW_INSTALL=1: also install (to $MW_BUILD_ROOT/install) from the same build tree: no recompile.
 if [ "${MW_INSTALL:-0}" = 1 ]; then
+  # catkin must not find the installed package.xml files as a second copy of each package
+  mkdir -p "$MW_BUILD_ROOT/install" && touch "$MW_BUILD_ROOT/install/CATKIN_IGNORE"
   run_catkin install || exit 1
   mw_log "installed ($MW_BUILD_ROOT/install)"
 fi

@@ -10,7 +10,7 @@ std::atomic<bool> g_start_failed{false};
 template <class U>
 bool getUnsigned(ParamReader& reader, const std::string& name, U& value,
                  std::vector<std::string>& errors, const ros::NodeHandle& pnh) {
-  int read = 0;
+  int read = 0;  // through get(int&): a non-integer is refused there
   if (!reader.get(name, read)) return false;
   if (read < 0) {
     errors.push_back("parameter '" + pnh.resolveName(name) + "' = " + std::to_string(read) +
@@ -21,6 +21,18 @@ bool getUnsigned(ParamReader& reader, const std::string& name, U& value,
   return true;
 }
 }  // namespace
+
+bool ParamReader::get(const std::string& name, int& value) {
+  declare(name);
+  if (!pnh_.hasParam(name)) return false;
+  XmlRpc::XmlRpcValue raw;
+  if (!pnh_.getParam(name, raw) || raw.getType() != XmlRpc::XmlRpcValue::TypeInt) {
+    errors_.push_back("parameter '" + pnh_.resolveName(name) + "' has the wrong type (a whole number is required)");
+    return false;
+  }
+  value = static_cast<int>(raw);
+  return true;
+}
 
 bool ParamReader::get(const std::string& name, unsigned& value) {
   return getUnsigned(*this, name, value, errors_, pnh_);

@@ -51,8 +51,10 @@ def test_bad_gain_refused(master, value):
     assert "parameter 'gain' = " in r.stderr + r.stdout
 
 
-def test_wrong_type_refused(master):
-    r = run(master, count="two")
+@pytest.mark.parametrize("value", ["two", "1.5", "true"])
+def test_wrong_type_refused(master, value):
+    # roscpp alone would round 1.5 into the int 2
+    r = run(master, count=value)
     assert r.returncode == 1
     assert "/probe/count' has the wrong type" in r.stderr + r.stdout
 

@@ -36,6 +36,8 @@ class ParamReader {
     return true;
   }
 
+  // Whole numbers must be written as whole numbers: roscpp would round 1.5 into an int.
+  bool get(const std::string& name, int& value);
   // unsigned and 64-bit fields are read as int and range-checked by the caller's validate()
   bool get(const std::string& name, unsigned& value);
   bool get(const std::string& name, std::size_t& value);
