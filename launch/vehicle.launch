@@ -34,8 +34,6 @@
     <param unless="$(eval bus == 'sim')" name="source" value="socketcan"/>
     <!-- One receiver, two interfaces: the position in the list is the bus index. -->
     <param name="interface" value="$(arg powertrain_iface),$(arg radar_iface)"/>
-    <param name="powertrain_bus" value="0"/>
-    <param name="radar_bus" value="1"/>
     <param name="socketcan_id_filter" value="$(arg id_filter)"/>
     <param name="legacy_topics" value="$(arg legacy_topics)"/>
   </node>
@@ -44,11 +42,12 @@
         args="load can_to_ros/AccelCommandSenderNodelet $(arg manager)">
     <param name="sink" value="$(eval 'topic' if bus == 'sim' else 'socketcan')"/>
     <param name="iface" value="$(arg powertrain_iface)"/>
-    <param name="bus" value="0"/>
     <param name="read_only" value="$(arg read_only)"/>
-    <param name="rate_hz" value="30.0"/>
     <param name="max_command_age_s" value="$(arg max_command_age_s)"/>
-    <rosparam param="allowed_ids">[835]</rosparam>  <!-- ACC_CONTROL 0x343 only -->
+    <!-- The transmit allow-list (11-bit ids on the sender's bus 0): ACC_CONTROL 0x343 and the
+         FCW chime ACC_HUD 0x411 (sent only around a forward-collision warning). Every other
+         parameter keeps its default from can_to_ros's AccelSenderConfig. -->
+    <rosparam param="allowed_ids">[835, 1041]</rosparam>
   </node>
 
   <!-- Posted limits: gps2vsl in the same manager. -->

@@ -11,6 +11,8 @@
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <depend>std_msgs</depend>
+  <depend>middleway_common</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>roscpp</depend>
   <depend>nodelet</depend>
   <depend>rosbag</depend>
@@ -23,6 +25,5 @@
   <test_depend>rosunit</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelets.xml"/>
-    <nodelet plugin="${prefix}/accel_command_nodelets.xml"/>
   </export>
 </package>

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "can_to_ros/dbc/codec.h"
-#include "can_to_ros/log_sources.h"
-#include "can_to_ros/vehicle_state_assembler.h"
+#include "can_to_ros/core/log_sources.h"
+#include "can_to_ros/core/vehicle_state_assembler.h"
 
 namespace {
 

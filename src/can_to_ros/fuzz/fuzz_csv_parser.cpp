@@ -4,7 +4,7 @@
 #include <sstream>
 #include <string>
 
-#include "can_to_ros/log_sources.h"
+#include "can_to_ros/core/log_sources.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "can_to_ros/dbc/codec.h"
-#include "can_to_ros/vehicle_state_assembler.h"
+#include "can_to_ros/core/vehicle_state_assembler.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 4) return 0;

@@ -3,3 +3,4 @@
 # commands older than its max_command_age_s.
 Header header
 float64 accel_mps2
+bool fcw          # forward-collision warning: the car side sounds the cluster's chime (ACC_HUD)

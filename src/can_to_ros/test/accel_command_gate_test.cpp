@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "can_to_ros/accel_command.h"
+#include "can_to_ros/core/accel_command.h"
 
 using namespace can_to_ros;
 
@@ -169,8 +169,8 @@ TEST(AccelGate, StaleCruiseStateIsNotAllowed) {
 }
 
 TEST(AccelGate, ReadOnlyTransmitsNothing) {
-  AccelGateConfig cfg;
-  cfg.read_only = true;
+  AccelSenderConfig cfg;
+  cfg.gate.read_only = true;
   RecordingSink sink;
   AccelCommandSender sender(cfg, &sink);
   sender.gate().onCruiseState(8.0, true);
@@ -252,7 +252,7 @@ TEST(AccControlEncoding, ScaleRoundsToMilli) {
 
 TEST(AccelSender, EveryTickSendsOneAllowListedFrame) {
   RecordingSink sink;
-  AccelCommandSender sender(AccelGateConfig{}, &sink);
+  AccelCommandSender sender(AccelSenderConfig{}, &sink);
   sender.gate().onCruiseState(0.0, false);
   int active = 0;
   for (int i = 0; i < 90; ++i) {  // 3 s at 30 Hz: disengaged 1 s, then engaged
@@ -275,6 +275,213 @@ TEST(AccelSender, EveryTickSendsOneAllowListedFrame) {
     EXPECT_EQ(f.id, 0x343u);
     EXPECT_TRUE(toyotaChecksumOk(f));
   }
+}
+
+// ---------------------------------------------------------------- configuration and NaN
+
+TEST(AccelConfig, DefaultsAreValid) {
+  EXPECT_TRUE(AccelSenderConfig{}.validate().ok()) << AccelSenderConfig{}.validate().message();
+}
+
+TEST(AccelConfig, EveryNumericFieldRefusesNanInfAndOutOfRange) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Field {
+    const char* name;
+    double AccelSenderConfig::*plain;
+    double AccelGateConfig::*gate;
+    double negative, out_of_range;
+  };
+  const std::vector<Field> fields = {
+      {"min_accel_mps2", nullptr, &AccelGateConfig::min_accel_mps2, -3.6, 0.5},
+      {"max_accel_mps2", nullptr, &AccelGateConfig::max_accel_mps2, -0.1, 2.1},
+      {"max_command_age_s", nullptr, &AccelGateConfig::max_command_age_s, -0.1, 1.5},
+      {"max_cruise_age_s", nullptr, &AccelGateConfig::max_cruise_age_s, -0.1, 1.5},
+      {"engage_hold_s", nullptr, &AccelGateConfig::engage_hold_s, -0.5, 6.0},
+      {"rate_hz", &AccelSenderConfig::rate_hz, nullptr, -30.0, 1000.0},
+      {"reconnect_max_s", &AccelSenderConfig::reconnect_max_s, nullptr, -0.5, 11.0},
+      {"fcw_repeat_s", &AccelSenderConfig::fcw_repeat_s, nullptr, -1.0, 10.0},
+  };
+  for (const Field& f : fields) {
+    for (double v : {nan, inf, -inf, f.negative, f.out_of_range}) {
+      AccelSenderConfig c;
+      if (f.plain) c.*(f.plain) = v;
+      else c.gate.*(f.gate) = v;
+      const auto check = c.validate();
+      EXPECT_FALSE(check.ok()) << f.name << " = " << v;
+      EXPECT_NE(check.message().find(std::string("'") + f.name + "'"), std::string::npos) << check.message();
+    }
+  }
+  AccelSenderConfig c;
+  c.bus = 16;
+  EXPECT_FALSE(c.validate().ok());
+  c.bus = -1;
+  EXPECT_FALSE(c.validate().ok());
+  c = AccelSenderConfig{};
+  c.allowed_ids = {835, 0x800};  // not an 11-bit id
+  EXPECT_FALSE(c.validate().ok());
+  c.allowed_ids = {0x411};  // without ACC_CONTROL the sender could send nothing useful
+  EXPECT_FALSE(c.validate().ok());
+  c.allowed_ids = {835};  // the chime is on, its id must be allowed
+  EXPECT_FALSE(c.validate().ok());
+  c.fcw_chime = false;
+  EXPECT_TRUE(c.validate().ok());
+}
+
+TEST(AccelGate, ClampIsNanProof) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(clampAccel_mps2(-9.0, nan, 2.0), -3.5);  // the issue's -9.0 on 0x343
+  EXPECT_EQ(clampAccel_mps2(9.0, -3.5, nan), 2.0);
+  EXPECT_EQ(clampAccel_mps2(nan, -3.5, 2.0), 0.0);
+  EXPECT_EQ(clampAccel_mps2(-9.0, -10.0, 10.0), -3.5);  // limits wider than the car's: the car's
+  EXPECT_EQ(clampAccel_mps2(1.0, -1.0, 0.5), 0.5);
+  EXPECT_EQ(clampAccel_mps2(-0.7, -1.0, 0.5), -0.7);
+  // An unvalidated gate with NaN limits still never sends more than the car's authority.
+  for (double bad : {nan, -9.0}) {
+    AccelGateConfig cfg;
+    cfg.min_accel_mps2 = bad;
+    cfg.max_accel_mps2 = nan;
+    cfg.engage_hold_s = 1.0;
+    AccelCommandGate g = engagedGate(cfg);
+    g.onCommand(10.0, -9.0);
+    GateDecision d = g.decide(10.0);
+    ASSERT_EQ(d.reason, GateReason::kActive);
+    EXPECT_EQ(d.command.accel_mps2, -3.5);
+    g.onCommand(10.0, 9.0);
+    d = g.decide(10.0);
+    EXPECT_EQ(d.command.accel_mps2, 2.0);
+  }
+}
+
+TEST(AccelGate, NanEngageHoldHoldsInsteadOfSkipping) {
+  AccelGateConfig cfg;
+  cfg.engage_hold_s = std::numeric_limits<double>::quiet_NaN();
+  AccelCommandGate g(cfg);
+  g.onCruiseState(10.0, true);
+  g.onCruiseState(20.0, true);
+  g.onCommand(20.0, 1.0);
+  EXPECT_EQ(g.decide(20.0).reason, GateReason::kEngageHold);
+}
+
+TEST(AccControlEncoding, OutOfAuthorityOrNanGoesOutNeutral) {
+  for (double a : {std::numeric_limits<double>::quiet_NaN(), -9.0, 9.0}) {
+    AccControlCommand c;
+    c.accel_mps2 = a;
+    c.actuate = true;
+    const Frame f = encodeAccControl(c);
+    const std::vector<uint8_t> neutral = {0x00, 0x00, 0x43, 0x00, 0x00, 0x00, 0x00, 0x91};
+    EXPECT_EQ(std::vector<uint8_t>(f.data.begin(), f.data.begin() + 8), neutral) << a;
+  }
+}
+
+TEST(AllowList, ChecksExtendedFlagAndBus) {
+  RecordingSink sink;
+  AllowListedSink allow(&sink, {AllowedFrame(0x343, false, 0)});
+  Frame f;
+  f.dlc = 8;
+  f.id = 0x343;
+  EXPECT_TRUE(allow.send(f));
+  f.is_extended = true;  // 29-bit 0x343 is another frame
+  EXPECT_FALSE(allow.send(f));
+  f.is_extended = false;
+  f.bus = 1;  // the radar bus
+  EXPECT_FALSE(allow.send(f));
+  EXPECT_EQ(allow.refused(), 2u);
+  EXPECT_EQ(sink.frames.size(), 1u);
+}
+
+// ---------------------------------------------------------------- FCW chime (ACC_HUD 0x411)
+
+// Expected bytes by hand from strym's toyota_rav4_2019.dbc (big-endian signals): FCW 4|1 ->
+// byte 0 bit 4; SET_ME_X20 15|8 -> byte 1; SET_ME_X10 39|8 -> byte 4; SET_ME_X80 55|8 -> byte 6.
+// cantools agrees: db.get_message_by_name('ACC_HUD').encode({'FCW': 1, 'SET_ME_X20': 0x20,
+// 'SET_ME_X10': 0x10, 'SET_ME_X80': 0x80}, strict=False).hex() == '1020000010008000'.
+TEST(AccHudEncoding, FcwBitAndConstants) {
+  const Frame on = encodeAccHud(true);
+  EXPECT_EQ(on.id, 0x411u);
+  EXPECT_FALSE(on.is_extended);
+  EXPECT_EQ(on.dlc, 8);
+  const std::vector<uint8_t> want_on = {0x10, 0x20, 0x00, 0x00, 0x10, 0x00, 0x80, 0x00};
+  EXPECT_EQ(std::vector<uint8_t>(on.data.begin(), on.data.begin() + 8), want_on);
+  const Frame off = encodeAccHud(false);
+  const std::vector<uint8_t> want_off = {0x00, 0x20, 0x00, 0x00, 0x10, 0x00, 0x80, 0x00};
+  EXPECT_EQ(std::vector<uint8_t>(off.data.begin(), off.data.begin() + 8), want_off);
+}
+
+// The chime follows the gate: sounded only while the command is acted on, repeated every
+// fcw_repeat_s, cleared once when the warning ends or the gate stops acting on commands.
+TEST(AccelSender, FcwChimeThroughTheGates) {
+  RecordingSink sink;
+  AccelSenderConfig cfg;
+  AccelCommandSender sender(cfg, &sink);
+  auto hud = [&]() {
+    std::vector<Frame> v;
+    for (const Frame& f : sink.frames)
+      if (f.id == 0x411) v.push_back(f);
+    return v;
+  };
+  sender.gate().onCruiseState(0.0, true);
+  double t = 0.0;
+  auto run = [&](double until_s, bool fcw, bool fresh = true) {
+    for (; t < until_s - 1e-9; t += 1.0 / 30.0) {
+      sender.gate().onCruiseState(t, true);
+      if (fresh) sender.gate().onCommand(t, -3.0, fcw);
+      sender.tick(t);
+    }
+  };
+  run(0.9, true);  // engage hold: the command (and its warning) is not acted on yet
+  EXPECT_TRUE(hud().empty());
+  run(2.0, false);
+  EXPECT_TRUE(hud().empty());  // no warning, no ACC_HUD at all
+  run(4.5, true);              // a 2.5 s warning: on at 2.0, repeated at ~3.0 and ~4.0
+  std::vector<Frame> h = hud();
+  ASSERT_EQ(h.size(), 3u);
+  for (const Frame& f : h) EXPECT_EQ(f.data[0], 0x10);
+  EXPECT_NEAR(h[0].stamp_s, 2.0, 0.04);
+  EXPECT_NEAR(h[1].stamp_s, 3.0, 0.04);
+  run(5.0, false);  // the warning ends: one clearing frame
+  h = hud();
+  ASSERT_EQ(h.size(), 4u);
+  EXPECT_EQ(h[3].data[0], 0x00);
+  EXPECT_NEAR(h[3].stamp_s, 4.5, 0.04);
+  run(5.5, true);  // a new warning, then the controller goes silent: stale -> cleared
+  const double silent_from = t;
+  run(7.0, true, /*fresh=*/false);
+  h = hud();
+  ASSERT_EQ(h.size(), 6u);
+  EXPECT_EQ(h[4].data[0], 0x10);
+  EXPECT_EQ(h[5].data[0], 0x00);
+  EXPECT_GT(h[5].stamp_s, silent_from + cfg.gate.max_command_age_s - 0.04);
+  EXPECT_LT(h[5].stamp_s, silent_from + cfg.gate.max_command_age_s + 0.1);
+  EXPECT_EQ(sender.fcw_warnings(), 2u);
+  EXPECT_EQ(sender.allow_list().refused(), 0u);
+
+  // Read-only: nothing, warning or not.
+  RecordingSink ro_sink;
+  AccelSenderConfig ro = cfg;
+  ro.gate.read_only = true;
+  AccelCommandSender ro_sender(ro, &ro_sink);
+  for (double u = 0; u < 3.0; u += 1.0 / 30.0) {
+    ro_sender.gate().onCruiseState(u, true);
+    ro_sender.gate().onCommand(u, -3.0, true);
+    ro_sender.tick(u);
+  }
+  EXPECT_TRUE(ro_sink.frames.empty());
+}
+
+TEST(AccelSender, FcwChimeNeedsItsIdOnTheAllowList) {
+  RecordingSink sink;
+  AccelSenderConfig cfg;
+  cfg.allowed_ids = {835};  // validate() refuses this; the allow-list still stops the frame
+  AccelCommandSender sender(cfg, &sink);
+  sender.gate().onCruiseState(0.0, true);
+  for (double t = 0; t < 2.0; t += 1.0 / 30.0) {
+    sender.gate().onCruiseState(t, true);
+    sender.gate().onCommand(t, -3.0, true);
+    sender.tick(t);
+  }
+  for (const Frame& f : sink.frames) EXPECT_EQ(f.id, 0x343u);
+  EXPECT_GE(sender.allow_list().refused(), 1u);
 }
 
 int main(int argc, char** argv) {

@@ -178,7 +178,7 @@ TEST(GeneratedCodec, TopicMapComesFromTheYaml) {
   EXPECT_EQ(dbc::topics::publishedOn(0x7FF), 0u);
 }
 
-#include "can_to_ros/encode.h"
+#include "can_to_ros/core/encode.h"
 
 TEST(EncodeFrame, AccControlReadyToSend) {
   dbc::AccControl a;

@@ -3,9 +3,9 @@
 
 #include <sstream>
 
-#include "can_to_ros/log_sources.h"
-#include "can_to_ros/queue_source.h"
-#include "can_to_ros/replay_pacer.h"
+#include "can_to_ros/core/log_sources.h"
+#include "can_to_ros/core/queue_source.h"
+#include "can_to_ros/core/replay_pacer.h"
 
 using namespace can_to_ros;
 

@@ -18,8 +18,8 @@
 #include <cstring>
 #include <string>
 
-#include "can_to_ros/socketcan.h"
-#include "can_to_ros/socketcan_source.h"
+#include "can_to_ros/core/socketcan.h"
+#include "can_to_ros/core/socketcan_source.h"
 
 using namespace can_to_ros;
 

@@ -40,7 +40,7 @@ class VehicleLaunch(unittest.TestCase):
         self.assertIn("mwcan0_status", values)
         self.assertEqual(values["mwcan0_frames"], "0")
         tv = {kv.key: kv.value for kv in tx[0].values}
-        self.assertEqual(tv["allow_list"].split(" ")[1], "[0x343]")
+        self.assertEqual(tv["allow_list"].split(" ")[1], "[0x343@bus0,0x411@bus0]")
         if read_only:
             self.assertEqual(tv["read_only"], "True")
             self.assertEqual(tv["last_reason"], "read_only")

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "can_to_ros/codec_runtime.h"
+#include "can_to_ros/core/codec_runtime.h"
 
 namespace can_to_ros {
 namespace test {

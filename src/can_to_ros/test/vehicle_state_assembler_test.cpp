@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "can_to_ros/log_sources.h"
-#include "can_to_ros/vehicle_state_assembler.h"
+#include "can_to_ros/core/log_sources.h"
+#include "can_to_ros/core/vehicle_state_assembler.h"
 
 using namespace can_to_ros;
 namespace t = can_to_ros::dbc::topics;

@@ -1,4 +1,4 @@
-#include "can_to_ros/codec_registry.h"
+#include "can_to_ros/core/codec_registry.h"
 
 #include "can_to_ros/dbc/codec.h"
 #include "can_to_ros/dbc/codec_strym_scales.h"

@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "can_to_ros/codec_registry.h"
+#include "can_to_ros/core/codec_registry.h"
 
 namespace can_to_ros {
 namespace {

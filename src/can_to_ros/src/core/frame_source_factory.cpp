@@ -1,11 +1,11 @@
-#include "can_to_ros/frame_source_factory.h"
+#include "can_to_ros/core/frame_source_factory.h"
 
 #include <stdexcept>
 
-#include "can_to_ros/log_sources.h"
-#include "can_to_ros/queue_source.h"
+#include "can_to_ros/core/log_sources.h"
+#include "can_to_ros/core/queue_source.h"
 #ifdef CAN_TO_ROS_HAVE_SOCKETCAN
-#include "can_to_ros/socketcan_source.h"
+#include "can_to_ros/core/socketcan_source.h"
 #endif
 
 namespace can_to_ros {

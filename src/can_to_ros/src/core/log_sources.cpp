@@ -1,4 +1,4 @@
-#include "can_to_ros/log_sources.h"
+#include "can_to_ros/core/log_sources.h"
 
 #include <cctype>
 #include <cerrno>

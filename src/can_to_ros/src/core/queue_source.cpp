@@ -1,4 +1,4 @@
-#include "can_to_ros/queue_source.h"
+#include "can_to_ros/core/queue_source.h"
 
 #include <chrono>
 

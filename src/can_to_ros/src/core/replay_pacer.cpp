@@ -1,4 +1,4 @@
-#include "can_to_ros/replay_pacer.h"
+#include "can_to_ros/core/replay_pacer.h"
 
 namespace can_to_ros {
 

@@ -1,4 +1,4 @@
-#include "can_to_ros/vehicle_state_assembler.h"
+#include "can_to_ros/core/vehicle_state_assembler.h"
 
 #include <type_traits>
 

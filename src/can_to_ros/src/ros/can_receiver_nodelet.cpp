@@ -1,22 +1,14 @@
 // CanReceiverNodelet: frames from a log, the simulator's topic (or SocketCAN) -> typed topics.
-//   ~source         candump | csv | topic (| socketcan)       [candump]
-//   ~file           log file for candump / csv
-//   ~rate           replay rate: 1 real time, N times faster, 0 as fast as possible   [1.0]
-//   ~publish_clock  publish /clock from the log stamps (run consumers with use_sim_time)  [false]
-//   ~clock_period   log seconds between /clock messages                  [0.005]
-//   ~frame_topic    CanFrame topic of source "topic"                    [/sim/can/frames]
-//   ~interface      SocketCAN interface(s) of source "socketcan"         [can0]
-//   ~socketcan_id_filter  kernel id filter: none | topics | 0xB4,0x1D2,...  [none]
-//   ~powertrain_bus, ~radar_bus  buses to read (-1 any)                 [0, 1]
-//   ~frame_id, ~radar_frame_id  header frame ids                         [base_link, radar]
-//   ~legacy_topics  also publish the deployment's topic names (README)  [false]
-//   ~start_delay    wall seconds to wait before a log replay starts (subscribers connect)  [0]
-// Publishes car/state, car/cruise, car/lead, car/radar/tracks, car/can/rx (+ /diagnostics).
+// Parameters (defaults and ranges: ReceiverConfig, core/receiver_config.h; a bad value refuses
+// the start): ~source candump|csv|topic|socketcan, ~file, ~rate, ~publish_clock,
+// ~clock_period_s, ~start_delay_s, ~frame_topic, ~interface, ~socketcan_id_filter,
+// ~powertrain_bus, ~radar_bus, ~frame_id, ~radar_frame_id, ~legacy_topics.
+// Publishes car/state, car/cruise, car/lead, car/radar/tracks, car/can/rx (+ /diagnostics);
+// the per-frame path is receiveFrame() (ros/receive_path.h), which socketcan_bench measures.
 #include <atomic>
 #include <chrono>
 #include <memory>
 #include <mutex>
-#include <stdexcept>
 #include <thread>
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -28,14 +20,18 @@
 #include <std_msgs/Bool.h>
 #include <std_msgs/Float64.h>
 
-#include "can_to_ros/frame_source_factory.h"
-#include "can_to_ros/log_sources.h"
-#include "can_to_ros/queue_source.h"
+#include <middleway_common/ros_params.h>
+
+#include "can_to_ros/core/frame_source_factory.h"
+#include "can_to_ros/core/log_sources.h"
+#include "can_to_ros/core/queue_source.h"
 #ifdef CAN_TO_ROS_HAVE_SOCKETCAN
-#include "can_to_ros/socketcan_source.h"
+#include "can_to_ros/core/socketcan_source.h"
 #endif
-#include "can_to_ros/replay_pacer.h"
-#include "can_to_ros/ros_conversions.h"
+#include "can_to_ros/core/receiver_config.h"
+#include "can_to_ros/core/replay_pacer.h"
+#include "can_to_ros/ros/receive_path.h"
+#include "can_to_ros/ros/ros_conversions.h"
 
 namespace can_to_ros {
 
@@ -51,52 +47,50 @@ class CanReceiverNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    FrameSourceParams sp;
-    pnh.param<std::string>("source", sp.source, "candump");
-    pnh.param<std::string>("file", sp.file, "");
-    pnh.param<std::string>("interface", sp.interface, "can0");
-    pnh.param<std::string>("socketcan_id_filter", sp.socketcan_id_filter, "none");
-    pnh.param("rate", rate_, 1.0);
-    pnh.param("publish_clock", publish_clock_, false);
-    pnh.param("clock_period", clock_period_s_, 0.005);
-    pnh.param<std::string>("frame_id", frame_id_, "base_link");
-    pnh.param<std::string>("radar_frame_id", radar_frame_id_, "radar");
-    pnh.param("legacy_topics", legacy_, false);
-    pnh.param("start_delay", start_delay_s_, 0.0);
-    VehicleStateAssembler::Config cfg;
-    pnh.param("powertrain_bus", cfg.powertrain_bus, 0);
-    pnh.param("radar_bus", cfg.radar_bus, 1);
-    assembler_ = VehicleStateAssembler(cfg);
-    is_log_ = sp.source == "candump" || sp.source == "csv";
-    if (is_log_ && sp.file.empty()) {
-      NODELET_FATAL("can_to_ros: source '%s' needs the ~file parameter", sp.source.c_str());
-      throw std::runtime_error("can_to_ros: no ~file");  // the loader then unloads the nodelet
-    }
+    // Defaults live in ReceiverConfig only; parameters override them and are validated at once.
+    middleway::ParamReader reader(pnh);
+    reader.get("source", cfg_.source.source);
+    reader.get("file", cfg_.source.file);
+    reader.get("interface", cfg_.source.interface);
+    reader.get("socketcan_id_filter", cfg_.source.socketcan_id_filter);
+    reader.get("frame_topic", cfg_.frame_topic);
+    reader.get("rate", cfg_.rate);
+    reader.get("publish_clock", cfg_.publish_clock);
+    reader.get("clock_period_s", cfg_.clock_period_s);
+    reader.get("start_delay_s", cfg_.start_delay_s);
+    reader.get("frame_id", cfg_.ids.frame_id);
+    reader.get("radar_frame_id", cfg_.ids.radar_frame_id);
+    reader.get("legacy_topics", cfg_.legacy_topics);
+    reader.get("powertrain_bus", cfg_.assembler.powertrain_bus);
+    reader.get("radar_bus", cfg_.assembler.radar_bus);
+    reader.warnUnknown();
+    if (!middleway::acceptOrFailStart(getName(), reader, cfg_.validate())) return;
+    assembler_ = VehicleStateAssembler(cfg_.assembler);
+    is_log_ = cfg_.source.source == "candump" || cfg_.source.source == "csv";
     std::string error;
-    source_ = makeFrameSource(sp, &error);
+    source_ = makeFrameSource(cfg_.source, &error);
     if (!source_) {
-      NODELET_FATAL("can_to_ros: %s", error.c_str());
-      throw std::runtime_error("can_to_ros: " + error);
+      middleway::failStart(getName() + ": " + error);
+      return;
     }
-    pub_state_ = nh.advertise<VehicleState>("car/state", 20);
-    pub_cruise_ = nh.advertise<CruiseState>("car/cruise", 20);
-    pub_lead_ = nh.advertise<LeadVehicle>("car/lead", 20);
-    pub_tracks_ = nh.advertise<RadarTracks>("car/radar/tracks", 20);
-    pub_rx_ = nh.advertise<CanFrame>("car/can/rx", 2000);
-    if (publish_clock_) pub_clock_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 1000);
-    if (legacy_) {
-      pub_vel_x_ = nh.advertise<std_msgs::Float64>("car/state/vel_x", 20);
-      pub_sport_ = nh.advertise<std_msgs::Bool>("car/state/sport_mode", 5);
-      pub_eco_ = nh.advertise<std_msgs::Bool>("car/state/eco_mode", 5);
-      pub_set_speed_ = nh.advertise<std_msgs::Float64>("acc/set_speed", 20);
+    out_.pub_state = nh.advertise<VehicleState>("car/state", 20);
+    out_.pub_cruise = nh.advertise<CruiseState>("car/cruise", 20);
+    out_.pub_lead = nh.advertise<LeadVehicle>("car/lead", 20);
+    out_.pub_tracks = nh.advertise<RadarTracks>("car/radar/tracks", 20);
+    out_.pub_rx = nh.advertise<CanFrame>("car/can/rx", 2000);
+    if (cfg_.publish_clock) pub_clock_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 1000);
+    out_.legacy = cfg_.legacy_topics;
+    if (cfg_.legacy_topics) {
+      out_.pub_vel_x = nh.advertise<std_msgs::Float64>("car/state/vel_x", 20);
+      out_.pub_sport = nh.advertise<std_msgs::Bool>("car/state/sport_mode", 5);
+      out_.pub_eco = nh.advertise<std_msgs::Bool>("car/state/eco_mode", 5);
+      out_.pub_set_speed = nh.advertise<std_msgs::Float64>("acc/set_speed", 20);
       for (int i = 0; i < kRadarTracks; ++i)
-        pub_track_a_[i] = nh.advertise<geometry_msgs::PointStamped>("car/radar/track_a" + std::to_string(i), 20);
+        out_.pub_track_a[i] = nh.advertise<geometry_msgs::PointStamped>("car/radar/track_a" + std::to_string(i), 20);
     }
-    if (sp.source == "topic") {
-      std::string topic;
-      pnh.param<std::string>("frame_topic", topic, "/sim/can/frames");
+    if (cfg_.source.source == "topic") {
       queue_ = static_cast<QueueFrameSource*>(source_.get());
-      sub_frames_ = nh.subscribe<CanFrame>(topic, 2000, [this](const CanFrame::ConstPtr& m) {
+      sub_frames_ = nh.subscribe<CanFrame>(cfg_.frame_topic, 2000, [this](const CanFrame::ConstPtr& m) {
         queue_->push(fromMsg(*m));
       });
     }
@@ -107,15 +101,15 @@ class CanReceiverNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> lock(mutex_);
       updater_->force_update();
     });
-    NODELET_INFO("can_to_ros: reading %s (rate %g%s)", source_->describe().c_str(), rate_,
-                 publish_clock_ ? ", publishing /clock" : "");
+    NODELET_INFO("can_to_ros: reading %s (rate %g%s)", source_->describe().c_str(), cfg_.rate,
+                 cfg_.publish_clock ? ", publishing /clock" : "");
     running_ = true;
     reader_ = std::thread([this] { readLoop(); });
   }
 
   void readLoop() {
-    if (is_log_ && start_delay_s_ > 0) ros::WallDuration(start_delay_s_).sleep();
-    ReplayPacer pacer(is_log_ ? rate_ : 0.0);
+    if (is_log_ && cfg_.start_delay_s > 0) ros::WallDuration(cfg_.start_delay_s).sleep();
+    ReplayPacer pacer(is_log_ ? cfg_.rate : 0.0);
     const auto wall0 = std::chrono::steady_clock::now();
     Frame f;
     while (running_ && ros::ok()) {
@@ -143,61 +137,16 @@ class CanReceiverNodelet : public nodelet::Nodelet {
   }
 
   void handle(const Frame& f) {
-    uint32_t publish;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      publish = assembler_.onFrame(f);
-    }
     // /clock at most every clock_period_s of log time (like rosbag play's --hz), and whenever time
     // goes backwards
-    if (publish_clock_ && (f.stamp_s >= last_clock_s_ + clock_period_s_ || f.stamp_s < last_clock_s_)) {
+    if (cfg_.publish_clock &&
+        (f.stamp_s >= last_clock_s_ + cfg_.clock_period_s || f.stamp_s < last_clock_s_)) {
       rosgraph_msgs::Clock c;
       c.clock = toRosTime(f.stamp_s);
       pub_clock_.publish(c);
       last_clock_s_ = f.stamp_s;
     }
-    // Every frame is on car/can/rx for recording, but building and serializing ~10k msgs/s costs
-    // a few % of a core: skip it while nobody (rosbag, a tool) listens.
-    if (pub_rx_.getNumSubscribers() > 0) pub_rx_.publish(toMsg(f));
-    namespace t = dbc::topics;
-    if (publish & t::kVehicleState) {
-      const VehicleStateData& v = assembler_.vehicleState();
-      pub_state_.publish(toMsg(v, frame_id_));
-      if (legacy_) {
-        std_msgs::Float64 vel;
-        vel.data = v.speed_mps;
-        pub_vel_x_.publish(vel);
-        std_msgs::Bool b;
-        b.data = v.drive_mode == DriveMode::kSport;
-        pub_sport_.publish(b);
-        b.data = v.drive_mode == DriveMode::kEco;
-        pub_eco_.publish(b);
-      }
-    }
-    if (publish & t::kCruise) {
-      pub_cruise_.publish(toMsg(assembler_.cruiseState(), frame_id_));
-      if (legacy_) {
-        std_msgs::Float64 s;
-        s.data = assembler_.cruiseState().set_speed_mps;
-        pub_set_speed_.publish(s);
-      }
-    }
-    if (publish & t::kLead) pub_lead_.publish(toMsg(assembler_.leadVehicle(), frame_id_));
-    if (publish & t::kRadarTracks) {
-      const RadarCycleData& c = assembler_.radarCycle();
-      pub_tracks_.publish(toMsg(c, radar_frame_id_));
-      if (legacy_) {
-        for (const RadarTrackData& tr : c.tracks) {
-          geometry_msgs::PointStamped p;
-          p.header.stamp = toRosTime(c.stamp_s);
-          p.header.frame_id = radar_frame_id_;
-          p.point.x = tr.long_dist_m;
-          p.point.y = tr.lat_dist_m;
-          p.point.z = tr.rel_speed_mps;
-          pub_track_a_[tr.index].publish(p);
-        }
-      }
-    }
+    receiveFrame(f, assembler_, mutex_, cfg_.ids, out_);
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
@@ -232,17 +181,59 @@ class CanReceiverNodelet : public nodelet::Nodelet {
 #endif
   }
 
+  // The receiver's publishers, as receiveFrame() (ros/receive_path.h) hands it the messages.
+  struct Publishers {
+    ros::Publisher pub_state, pub_cruise, pub_lead, pub_tracks, pub_rx;
+    ros::Publisher pub_vel_x, pub_sport, pub_eco, pub_set_speed, pub_track_a[kRadarTracks];
+    bool legacy = false;
+    bool wantsRaw() const { return pub_rx.getNumSubscribers() > 0; }
+    void raw(const CanFrame& m) { pub_rx.publish(m); }
+    void state(const VehicleState& m, const VehicleStateData& v) {
+      pub_state.publish(m);
+      if (!legacy) return;
+      std_msgs::Float64 vel;
+      vel.data = v.speed_mps;
+      pub_vel_x.publish(vel);
+      std_msgs::Bool b;
+      b.data = v.drive_mode == DriveMode::kSport;
+      pub_sport.publish(b);
+      b.data = v.drive_mode == DriveMode::kEco;
+      pub_eco.publish(b);
+    }
+    void cruise(const CruiseState& m, const CruiseStateData& c) {
+      pub_cruise.publish(m);
+      if (!legacy) return;
+      std_msgs::Float64 s;
+      s.data = c.set_speed_mps;
+      pub_set_speed.publish(s);
+    }
+    void lead(const LeadVehicle& m) { pub_lead.publish(m); }
+    void tracks(const RadarTracks& m, const RadarCycleData& c) {
+      pub_tracks.publish(m);
+      if (!legacy) return;
+      for (const RadarTrackData& tr : c.tracks) {
+        geometry_msgs::PointStamped p;
+        p.header.stamp = toRosTime(c.stamp_s);
+        p.header.frame_id = m.header.frame_id;
+        p.point.x = tr.long_dist_m;
+        p.point.y = tr.lat_dist_m;
+        p.point.z = tr.rel_speed_mps;
+        pub_track_a[tr.index].publish(p);
+      }
+    }
+  };
+
+  ReceiverConfig cfg_;
+  Publishers out_;
   std::unique_ptr<FrameSource> source_;
   QueueFrameSource* queue_ = nullptr;
   VehicleStateAssembler assembler_;
   std::mutex mutex_;
   std::thread reader_;
   std::atomic<bool> running_{false};
-  bool ended_ = false, is_log_ = false, publish_clock_ = false, legacy_ = false;
-  double rate_ = 1.0, start_delay_s_ = 0.0, clock_period_s_ = 0.005, last_clock_s_ = -1e300;
-  std::string frame_id_, radar_frame_id_;
-  ros::Publisher pub_state_, pub_cruise_, pub_lead_, pub_tracks_, pub_rx_, pub_clock_;
-  ros::Publisher pub_vel_x_, pub_sport_, pub_eco_, pub_set_speed_, pub_track_a_[kRadarTracks];
+  bool ended_ = false, is_log_ = false;
+  double last_clock_s_ = -1e300;
+  ros::Publisher pub_clock_;
   ros::Subscriber sub_frames_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::WallTimer diag_timer_;

@@ -9,8 +9,8 @@
 #include <memory>
 #include <string>
 
-#include "can_to_ros/codec_registry.h"
-#include "can_to_ros/log_sources.h"
+#include "can_to_ros/core/codec_registry.h"
+#include "can_to_ros/core/log_sources.h"
 
 using namespace can_to_ros;
 

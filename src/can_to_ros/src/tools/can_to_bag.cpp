@@ -8,8 +8,8 @@
 
 #include <rosbag/bag.h>
 
-#include "can_to_ros/ros_conversions.h"
-#include "can_to_ros/log_sources.h"
+#include "can_to_ros/ros/ros_conversions.h"
+#include "can_to_ros/core/log_sources.h"
 
 using namespace can_to_ros;
 

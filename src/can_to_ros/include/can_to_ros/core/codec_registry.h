@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "can_to_ros/codec_runtime.h"
-#include "can_to_ros/frame.h"
+#include "can_to_ros/core/codec_runtime.h"
+#include "can_to_ros/core/frame.h"
 
 namespace can_to_ros {
 

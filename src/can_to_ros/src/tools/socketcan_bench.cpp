@@ -2,8 +2,8 @@
 //
 //   socketcan_bench bus --iface vcan0 [--rate 10000] [--seconds 10]
 //       A generator thread writes a RAV4-like mix of frames (valid checksums, powertrain and
-//       radar ids) onto the interface at --rate frames/s. The measured thread runs what the
-//       receiver nodelet does per frame: SocketCanSource::read (recvmsg + kernel stamp),
+//       radar ids) onto the interface at --rate frames/s. The measured thread runs the receiver
+//       nodelet's own per-frame code: SocketCanSource::read (recvmsg + kernel stamp),
 //       VehicleStateAssembler::onFrame (generated codec), the can_to_ros messages built
 //       (car/can/rx for every frame, the typed ones when due) and serialized as roscpp does for
 //       a subscriber. Reports its CPU share of one core (getrusage RUSAGE_THREAD over wall time)
@@ -37,6 +37,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -47,10 +48,10 @@
 #include <ros/ros.h>
 #include <ros/serialization.h>
 
-#include "can_to_ros/ros_conversions.h"  // the receiver nodelet's message conversions
 #include "can_to_ros/dbc/codec.h"
-#include "can_to_ros/socketcan.h"
-#include "can_to_ros/vehicle_state_assembler.h"
+#include "can_to_ros/core/socketcan.h"
+#include "can_to_ros/core/vehicle_state_assembler.h"
+#include "can_to_ros/ros/receive_path.h"  // the receiver nodelet's per-frame code
 
 using namespace can_to_ros;
 
@@ -121,17 +122,17 @@ std::vector<Frame> busMix() {
   return v;
 }
 
-// What the receiver does per frame after read(): assemble, build, then serialize (no master)
-// or publish (with real publishers).
+// What the receiver does per frame after read(): the nodelet's own receiveFrame()
+// (ros/receive_path.h), with an output that serializes (no master) or publishes (real publishers).
 struct Publishers {
   ros::Publisher rx, state, cruise, lead, tracks;
 };
-struct Pipeline {
-  VehicleStateAssembler assembler{VehicleStateAssembler::Config{-1, -1}};
+struct BenchOut {
   uint64_t bytes = 0, typed = 0;
   Publishers* pubs = nullptr;
   template <class M>
-  void serialize(const M& m, ros::Publisher* pub = nullptr) {
+  void out(const M& m, ros::Publisher* pub, bool typed_message) {
+    typed += typed_message ? 1 : 0;
     if (pubs != nullptr) {
       pub->publish(m);
       return;
@@ -139,19 +140,20 @@ struct Pipeline {
     ros::SerializedMessage s = ros::serialization::serializeMessage(m);
     bytes += s.num_bytes;
   }
-  void run(const Frame& f) {
-    const uint32_t publish = assembler.onFrame(f);
-    serialize(toMsg(f), pubs ? &pubs->rx : nullptr);
-    namespace t = dbc::topics;
-    if (publish & t::kVehicleState)
-      serialize(toMsg(assembler.vehicleState(), "base_link"), pubs ? &pubs->state : nullptr), ++typed;
-    if (publish & t::kCruise)
-      serialize(toMsg(assembler.cruiseState(), "base_link"), pubs ? &pubs->cruise : nullptr), ++typed;
-    if (publish & t::kLead)
-      serialize(toMsg(assembler.leadVehicle(), "base_link"), pubs ? &pubs->lead : nullptr), ++typed;
-    if (publish & t::kRadarTracks)
-      serialize(toMsg(assembler.radarCycle(), "radar"), pubs ? &pubs->tracks : nullptr), ++typed;
-  }
+  // The receiver builds car/can/rx only while someone listens; the benchmark is that listener.
+  bool wantsRaw() const { return true; }
+  void raw(const CanFrame& m) { out(m, pubs ? &pubs->rx : nullptr, false); }
+  void state(const VehicleState& m, const VehicleStateData&) { out(m, pubs ? &pubs->state : nullptr, true); }
+  void cruise(const CruiseState& m, const CruiseStateData&) { out(m, pubs ? &pubs->cruise : nullptr, true); }
+  void lead(const LeadVehicle& m) { out(m, pubs ? &pubs->lead : nullptr, true); }
+  void tracks(const RadarTracks& m, const RadarCycleData&) { out(m, pubs ? &pubs->tracks : nullptr, true); }
+};
+struct Pipeline {
+  VehicleStateAssembler assembler{VehicleStateAssembler::Config{-1, -1}};
+  std::mutex mutex;
+  ReceiveFrameIds ids;
+  BenchOut sink;
+  void run(const Frame& f) { receiveFrame(f, assembler, mutex, ids, sink); }
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -177,7 +179,7 @@ int runReference(long frames) {
   }
   const double cpu = threadCpu_s() - c0;
   std::printf("{\"mode\":\"reference\",\"frames\":%ld,\"cpu_ns_per_frame\":%.1f,\"typed_messages\":%llu}\n",
-              frames, 1e9 * cpu / frames, (unsigned long long)p.typed);
+              frames, 1e9 * cpu / frames, (unsigned long long)p.sink.typed);
   return 0;
 }
 
@@ -290,7 +292,7 @@ int runBus(const std::string& iface, double rate, double seconds) {
       (unsigned long long)src.counters().kernel_drops, (unsigned long long)send_fail.load(),
       cpu / wall, 1e9 * cpu / std::max<uint64_t>(frames, 1), 1e3 * percentile(latency_s, 0.5),
       1e3 * percentile(latency_s, 0.99), 1e3 * percentile(latency_s, 1.0),
-      (unsigned long long)p.typed, (unsigned long long)p.bytes);
+      (unsigned long long)p.sink.typed, (unsigned long long)p.sink.bytes);
   return 0;
 }
 
@@ -323,7 +325,7 @@ int runPublish(int argc, char** argv, double rate, double seconds) {
   usleep(500000);
   const std::vector<Frame> mix = busMix();
   Pipeline p;
-  p.pubs = &pubs;
+  p.sink.pubs = &pubs;
   const double per_tick = rate / 1000.0;
   double owed = 0;
   size_t k = 0;
@@ -348,7 +350,7 @@ int runPublish(int argc, char** argv, double rate, double seconds) {
   std::printf("{\"mode\":\"publish\",\"subscribed\":\"%s\",\"frames_per_s\":%.0f,\"seconds\":%.2f,"
               "\"process_cpu_share_of_one_core\":%.4f,\"cpu_ns_per_frame\":%.1f,\"typed_messages\":%llu}\n",
               waited->getTopic().c_str(), frames / wall, wall, cpu / wall, 1e9 * cpu / std::max<uint64_t>(frames, 1),
-              (unsigned long long)p.typed);
+              (unsigned long long)p.sink.typed);
   std::fflush(stdout);
   usleep(500000);
   ros::shutdown();

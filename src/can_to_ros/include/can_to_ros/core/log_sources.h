@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "can_to_ros/frame.h"
+#include "can_to_ros/core/frame.h"
 
 namespace can_to_ros {
 

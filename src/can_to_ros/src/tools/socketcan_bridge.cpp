@@ -18,6 +18,7 @@
 // Exit codes: 0 ok, 2 bad usage or script.
 #include <time.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -30,9 +31,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "can_to_ros/accel_command.h"
-#include "can_to_ros/codec_registry.h"
-#include "can_to_ros/socketcan.h"
+#include "can_to_ros/core/accel_command.h"
+#include "can_to_ros/core/codec_registry.h"
+#include "can_to_ros/core/socketcan.h"
 
 using namespace can_to_ros;
 using nlohmann::json;
@@ -82,7 +83,7 @@ struct Args {
   std::string mode, iface, script, ids, allow = "0x343";
   int bus = 0;
   long count = -1;
-  double duration_s = -1, rate_hz = 30.0, max_age_s = 0.2;
+  double duration_s = -1, rate_hz = AccelSenderConfig{}.rate_hz, max_age_s = AccelGateConfig{}.max_command_age_s;
   long forbidden_id = -1;
   bool read_only = false;
 };
@@ -172,17 +173,25 @@ int runTx(const Args& a) {
   if (!readScript(a.script, &events, &err)) return usage(err);
   std::vector<uint32_t> allow;
   if (!parseCanIdList(a.allow, &allow, &err)) return usage(err);
-  if (!(a.rate_hz > 0 && a.rate_hz <= 1000)) return usage("--rate-hz must be in (0, 1000]");
+  // The same configuration, defaults and validation as the sender nodelet.
+  AccelSenderConfig cfg;
+  cfg.gate.read_only = a.read_only;
+  cfg.gate.max_command_age_s = a.max_age_s;
+  cfg.rate_hz = a.rate_hz;
+  cfg.bus = a.bus;
+  cfg.iface = a.iface;
+  cfg.allowed_ids.assign(allow.begin(), allow.end());
+  // The chime only when ACC_HUD is on the allow-list given (the script has no warnings).
+  cfg.fcw_chime = std::find(allow.begin(), allow.end(), kAccHudId) != allow.end();
+  const middleway::ParamCheck check = cfg.validate();
+  if (!check.ok()) return usage(check.message());
 
   SocketCanOptions o;
   o.iface = a.iface;
   o.bus = static_cast<uint8_t>(a.bus);
+  o.reconnect_max_s = cfg.reconnect_max_s;
   SocketCanSink sink(o);
-  AccelGateConfig cfg;
-  cfg.read_only = a.read_only;
-  cfg.max_command_age_s = a.max_age_s;
-  AccelCommandSender sender(cfg, &sink, std::set<uint32_t>(allow.begin(), allow.end()),
-                            static_cast<uint8_t>(a.bus));
+  AccelCommandSender sender(cfg, &sink);
   double t_end = INFINITY;
   for (const auto& e : events) {
     if (e.what == "end") t_end = std::min(t_end, e.t_s);

@@ -1,5 +1,5 @@
 // SocketCAN raw-socket source and sink; see socketcan.h.
-#include "can_to_ros/socketcan.h"
+#include "can_to_ros/core/socketcan.h"
 
 #include <fcntl.h>
 #include <linux/can.h>

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "can_to_ros/frame.h"
+#include "can_to_ros/core/frame.h"
 
 namespace can_to_ros {
 

@@ -9,7 +9,7 @@
 #include "can_to_ros/LeadVehicle.h"
 #include "can_to_ros/RadarTracks.h"
 #include "can_to_ros/VehicleState.h"
-#include "can_to_ros/vehicle_state_assembler.h"
+#include "can_to_ros/core/vehicle_state_assembler.h"
 
 namespace can_to_ros {
 

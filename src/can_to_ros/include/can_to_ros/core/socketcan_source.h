@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "can_to_ros/frame_source_factory.h"
-#include "can_to_ros/socketcan.h"
+#include "can_to_ros/core/frame_source_factory.h"
+#include "can_to_ros/core/socketcan.h"
 
 namespace can_to_ros {
 

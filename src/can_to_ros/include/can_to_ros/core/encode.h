@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-#include "can_to_ros/frame.h"
+#include "can_to_ros/core/frame.h"
 
 namespace can_to_ros {
 

@@ -1,5 +1,5 @@
 // SocketCAN behind the frame-source factory; see socketcan_source.h.
-#include "can_to_ros/socketcan_source.h"
+#include "can_to_ros/core/socketcan_source.h"
 
 #include <poll.h>
 #include <time.h>

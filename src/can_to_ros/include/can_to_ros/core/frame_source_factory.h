@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "can_to_ros/frame.h"
+#include "can_to_ros/core/frame.h"
 
 namespace can_to_ros {
 

@@ -1,6 +1,8 @@
 // The acceleration command path to the car, ROS-free: the safety gate that decides what
-// ACC_CONTROL (0x343) may say, the transmit allow-list that decides which ids may reach the bus
-// at all, and the sender that ties them to a sink at a fixed rate.
+// ACC_CONTROL (0x343) may say, the transmit allow-list that decides which frames may reach the
+// bus at all, the forward-collision warning chime (ACC_HUD 0x411), and the sender that ties them
+// to a sink at a fixed rate. The sender's configuration and its validation live here too: they
+// are the only source of the sender's defaults (the nodelet reads overrides only).
 //
 // Time is always passed in (t_s, seconds of the caller's clock: ROS time, sim time in the
 // simulator); nothing here reads a clock.
@@ -8,24 +10,35 @@
 
 #include <array>
 #include <cstdint>
-#include <functional>
 #include <set>
 #include <string>
 #include <vector>
 
-#include "can_to_ros/frame.h"
+#include <middleway_common/param_check.h>
+
+#include "can_to_ros/core/frame.h"
 
 namespace can_to_ros {
 
 constexpr uint32_t kAccControlId = 0x343;  // ACC_CONTROL, 835
+constexpr uint32_t kAccHudId = 0x411;      // ACC_HUD, 1041 (FCW chime)
+
+// The vehicle's longitudinal authority: ISO 15622's limits, the ones openpilot uses for a Toyota.
+// Configuration can narrow them, never widen them.
+constexpr double kVehicleMinAccel_mps2 = -3.5;
+constexpr double kVehicleMaxAccel_mps2 = 2.0;
 
 struct AccelGateConfig {
-  double min_accel_mps2 = -3.5;     // the vehicle's limits; commands are clamped into them
-  double max_accel_mps2 = 2.0;
+  double min_accel_mps2 = kVehicleMinAccel_mps2;  // commands are clamped into [min, max]
+  double max_accel_mps2 = kVehicleMaxAccel_mps2;
   double max_command_age_s = 0.2;   // older commands are not acted on
   double max_cruise_age_s = 0.5;    // PCM_CRUISE arrives at ~33 Hz; older state = not allowed
   double engage_hold_s = 1.0;       // zero for this long after engagement (as deployed)
   bool read_only = false;           // listen only: transmit nothing at all
+  // Every rule here fails on NaN/Inf (see middleway::ParamCheck). Ranges:
+  //   min_accel_mps2 [-3.5, 0], max_accel_mps2 [0, 2.0] (the vehicle's authority),
+  //   max_command_age_s (0, 1], max_cruise_age_s (0, 1], engage_hold_s [0.5, 5].
+  middleway::ParamCheck validate() const;
 };
 
 // Why the gate decided what it did; every tick has exactly one.
@@ -57,14 +70,21 @@ struct GateDecision {
   GateReason reason = GateReason::kNoCruiseState;
   bool clamped = false;       // the command was outside [min, max] and was clamped
   double requested_mps2 = 0.0;  // the command as received (NaN when none)
+  // The controller's forward-collision warning, passed by the same gates as the command: true
+  // only when this tick is kActive and the command asked for it.
+  bool fcw = false;
 };
+
+// [lo, hi] clamp that no NaN gets through: a NaN value or limit yields the vehicle's limits
+// (for the limits) and 0 (for the value, i.e. no acceleration) before clamping.
+double clampAccel_mps2(double accel_mps2, double min_mps2, double max_mps2);
 
 class AccelCommandGate {
  public:
   explicit AccelCommandGate(AccelGateConfig config = {});
 
   // The controller's command; stamp_s = its header stamp (time of its inputs).
-  void onCommand(double stamp_s, double accel_mps2);
+  void onCommand(double stamp_s, double accel_mps2, bool fcw = false);
   // The car's cruise state; stamp_s = its header stamp (receive time of PCM_CRUISE).
   void onCruiseState(double stamp_s, bool controls_allowed);
 
@@ -82,6 +102,7 @@ class AccelCommandGate {
   bool have_command_ = false;
   double command_stamp_s_ = 0.0;
   double command_mps2_ = 0.0;
+  bool command_fcw_ = false;
   bool have_cruise_ = false;
   double cruise_stamp_s_ = 0.0;
   bool controls_allowed_ = false;
@@ -91,32 +112,66 @@ class AccelCommandGate {
   std::array<uint64_t, static_cast<size_t>(GateReason::kCount)> counts_{};
 };
 
-// The only ids the node may ever transmit. Checked in front of every sink.
+// One entry of the transmit allow-list: a frame may go out only if its id, its format (11-bit
+// or 29-bit) and its bus all match an entry.
+struct AllowedFrame {
+  AllowedFrame(uint32_t id_, bool extended_ = false, uint8_t bus_ = 0)  // NOLINT: {0x343} reads well
+      : id(id_), extended(extended_), bus(bus_) {}
+  uint32_t id;
+  bool extended;
+  uint8_t bus;
+  bool operator<(const AllowedFrame& o) const {
+    if (id != o.id) return id < o.id;
+    if (extended != o.extended) return extended < o.extended;
+    return bus < o.bus;
+  }
+};
+
+// The only frames the node may ever transmit. Checked in front of every sink.
 class AllowListedSink : public FrameSink {
  public:
-  AllowListedSink(FrameSink* inner, std::set<uint32_t> allowed_ids);
-  bool send(const Frame& frame) override;  // false, and counted, for an id not on the list
+  AllowListedSink(FrameSink* inner, std::set<AllowedFrame> allowed);
+  bool send(const Frame& frame) override;  // false, and counted, for a frame not on the list
   std::string describe() const override;
   uint64_t refused() const { return refused_; }
   uint64_t sent() const { return sent_; }
   uint64_t failed() const { return failed_; }  // allowed, but the inner sink did not send
-  const std::set<uint32_t>& allowed_ids() const { return allowed_; }
+  const std::set<AllowedFrame>& allowed() const { return allowed_; }
 
  private:
   FrameSink* inner_;
-  std::set<uint32_t> allowed_;
+  std::set<AllowedFrame> allowed_;
   uint64_t refused_ = 0, sent_ = 0, failed_ = 0;
-  uint32_t last_refused_id_ = 0;
 };
 
-// ACC_CONTROL payload with the Toyota checksum, through the generated codec.
+// ACC_CONTROL payload with the Toyota checksum, through the generated codec. A non-finite or
+// out-of-authority acceleration never reaches the payload: it is encoded as neutral.
 Frame encodeAccControl(const AccControlCommand& command, uint8_t bus = 0);
+// ACC_HUD (0x411) with the FCW bit; see README_vehicle_io.md for the other fields.
+Frame encodeAccHud(bool fcw, uint8_t bus = 0);
+
+// Everything the sender (nodelet or socketcan_bridge) is configured with; the defaults here are
+// the only ones. Ranges in validate().
+struct AccelSenderConfig {
+  AccelGateConfig gate;
+  double rate_hz = 30.0;          // ACC_CONTROL heartbeat (the deployment's 30 Hz); [10, 100]
+  int bus = 0;                    // bus index of the frames sent and of the allow-list; [0, 15]
+  std::string sink = "socketcan"; // socketcan | topic
+  std::string iface = "can0";
+  double reconnect_max_s = 0.5;   // sink back-off ceiling; (0, 10]
+  // The transmit allow-list: 11-bit ids on `bus` (29-bit ids are never sent). ACC_CONTROL, and
+  // ACC_HUD when the chime is on.
+  std::vector<int> allowed_ids = {static_cast<int>(kAccControlId), static_cast<int>(kAccHudId)};
+  bool fcw_chime = true;          // sound the cluster's FCW chime through ACC_HUD
+  double fcw_repeat_s = 1.0;      // ACC_HUD repeated this often while a warning lasts; [0.1, 5]
+  middleway::ParamCheck validate() const;
+  std::set<AllowedFrame> allowList() const;
+};
 
 // Gate + encoder + allow-listed sink: call tick() at the fixed rate (30 Hz).
 class AccelCommandSender {
  public:
-  AccelCommandSender(AccelGateConfig config, FrameSink* sink,
-                     std::set<uint32_t> allowed_ids = {kAccControlId}, uint8_t bus = 0);
+  AccelCommandSender(const AccelSenderConfig& config, FrameSink* sink);
   AccelCommandGate& gate() { return gate_; }
   const AccelCommandGate& gate() const { return gate_; }
   AllowListedSink& allow_list() { return allow_list_; }
@@ -126,13 +181,22 @@ class AccelCommandSender {
     GateDecision decision;
     bool sent = false;  // the frame went out
     Frame frame;        // valid when decision.transmit
+    // ACC_HUD this tick: on a change of the warning, and every fcw_repeat_s while it lasts.
+    bool hud = false;
+    bool hud_sent = false;
+    Frame hud_frame;
   };
   Tick tick(double now_s);
+  uint64_t fcw_warnings() const { return fcw_warnings_; }  // rising edges of the warning
 
  private:
+  AccelSenderConfig config_;
   AccelCommandGate gate_;
   AllowListedSink allow_list_;
   uint8_t bus_;
+  bool fcw_on_ = false;
+  double fcw_last_sent_s_ = 0.0;
+  uint64_t fcw_warnings_ = 0;
 };
 
 }  // namespace can_to_ros

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <string>
 
-#include "can_to_ros/frame.h"
+#include "can_to_ros/core/frame.h"
 
 namespace can_to_ros {
 

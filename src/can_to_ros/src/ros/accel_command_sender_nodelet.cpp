@@ -6,11 +6,15 @@
 //   ~sink = socketcan: a raw socket on ~iface (can0); each frame sent is also published
 //           on car/can/tx for recording.
 //   ~sink = topic:     frames are published on car/can/tx only (the simulator's bus).
-// ~read_only transmits nothing. Every tick's decision is on /diagnostics.
+// ~read_only transmits nothing. A command with fcw=true sounds the cluster's chime (ACC_HUD).
+// Every parameter is validated at start; a bad one refuses the start. Every tick's decision is
+// on /diagnostics.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+
+#include <middleway_common/ros_params.h>
 
 #include <memory>
 #include <mutex>
@@ -20,9 +24,9 @@
 #include "can_to_ros/AccelCommand.h"
 #include "can_to_ros/CanFrame.h"
 #include "can_to_ros/CruiseState.h"
-#include "can_to_ros/accel_command.h"
-#include "can_to_ros/ros_conversions.h"
-#include "can_to_ros/socketcan.h"
+#include "can_to_ros/core/accel_command.h"
+#include "can_to_ros/ros/ros_conversions.h"
+#include "can_to_ros/core/socketcan.h"
 
 namespace can_to_ros {
 
@@ -53,59 +57,45 @@ class AccelCommandSenderNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
 
-    AccelGateConfig cfg;
-    pnh.param("min_accel_mps2", cfg.min_accel_mps2, cfg.min_accel_mps2);
-    pnh.param("max_accel_mps2", cfg.max_accel_mps2, cfg.max_accel_mps2);
-    pnh.param("max_command_age_s", cfg.max_command_age_s, cfg.max_command_age_s);
-    pnh.param("max_cruise_age_s", cfg.max_cruise_age_s, cfg.max_cruise_age_s);
-    pnh.param("engage_hold_s", cfg.engage_hold_s, cfg.engage_hold_s);
-    pnh.param("read_only", cfg.read_only, cfg.read_only);
-    // The vehicle's limits are a ceiling for configuration too: a launch file can narrow
-    // them, never widen them.
-    if (cfg.min_accel_mps2 < -3.5 || cfg.max_accel_mps2 > 2.0 ||
-        cfg.min_accel_mps2 > cfg.max_accel_mps2) {
-      NODELET_ERROR("accel limits [%.2f, %.2f] outside the vehicle's [-3.5, 2.0]; using those",
-                    cfg.min_accel_mps2, cfg.max_accel_mps2);
-      cfg.min_accel_mps2 = -3.5;
-      cfg.max_accel_mps2 = 2.0;
-    }
-
-    std::set<uint32_t> allowed;
-    std::vector<int> allowed_param;
-    if (pnh.getParam("allowed_ids", allowed_param)) {
-      for (int id : allowed_param) allowed.insert(static_cast<uint32_t>(id));
-    } else {
-      allowed.insert(kAccControlId);
-    }
-
-    double rate_hz = 30.0;
-    pnh.param("rate_hz", rate_hz, rate_hz);
-    int bus = 0;
-    pnh.param("bus", bus, bus);
-    std::string sink_kind = "socketcan";
-    pnh.param("sink", sink_kind, sink_kind);
+    // Defaults live in AccelSenderConfig only; parameters override them, then the whole
+    // configuration is validated before anything is opened or advertised.
+    AccelSenderConfig cfg;
+    middleway::ParamReader reader(pnh);
+    reader.get("min_accel_mps2", cfg.gate.min_accel_mps2);
+    reader.get("max_accel_mps2", cfg.gate.max_accel_mps2);
+    reader.get("max_command_age_s", cfg.gate.max_command_age_s);
+    reader.get("max_cruise_age_s", cfg.gate.max_cruise_age_s);
+    reader.get("engage_hold_s", cfg.gate.engage_hold_s);
+    reader.get("read_only", cfg.gate.read_only);
+    reader.get("rate_hz", cfg.rate_hz);
+    reader.get("bus", cfg.bus);
+    reader.get("sink", cfg.sink);
+    reader.get("iface", cfg.iface);
+    reader.get("reconnect_max_s", cfg.reconnect_max_s);
+    reader.get("allowed_ids", cfg.allowed_ids);
+    reader.get("fcw_chime", cfg.fcw_chime);
+    reader.get("fcw_repeat_s", cfg.fcw_repeat_s);
+    reader.warnUnknown();
+    // A bad value stops the node here: no socket, no publisher, no frame (see README_vehicle_io.md).
+    if (!middleway::acceptOrFailStart(getName(), reader, cfg.validate())) return;
 
     tx_pub_ = nh.advertise<CanFrame>("car/can/tx", 100);
-    if (cfg.read_only) {
+    if (cfg.gate.read_only) {
       // Listen-only: not even a transmit socket is opened.
       NODELET_WARN("read_only: ACC_CONTROL sender transmits nothing");
-    } else if (sink_kind == "socketcan") {
+    } else if (cfg.sink == "socketcan") {
       SocketCanOptions o;
-      pnh.param("iface", o.iface, std::string("can0"));
-      pnh.param("reconnect_max_s", o.reconnect_max_s, 0.5);
-      o.bus = static_cast<uint8_t>(bus);
+      o.iface = cfg.iface;
+      o.reconnect_max_s = cfg.reconnect_max_s;
+      o.bus = static_cast<uint8_t>(cfg.bus);
       socketcan_ = std::make_unique<SocketCanSink>(o);
       sink_ = socketcan_.get();
       publish_sent_ = true;
-    } else if (sink_kind == "topic") {
+    } else {  // "topic" (validate() allows nothing else)
       topic_sink_ = std::make_unique<TopicSink>(&tx_pub_);
       sink_ = topic_sink_.get();
-    } else {
-      NODELET_FATAL("~sink must be 'socketcan' or 'topic', not '%s'; transmitting nothing",
-                    sink_kind.c_str());
-      cfg.read_only = true;
     }
-    sender_ = std::make_unique<AccelCommandSender>(cfg, sink_, allowed, static_cast<uint8_t>(bus));
+    sender_ = std::make_unique<AccelCommandSender>(cfg, sink_);
 
     cmd_sub_ = nh.subscribe("car/cruise/accel_cmd", 10, &AccelCommandSenderNodelet::onCommand, this,
                             ros::TransportHints().tcpNoDelay());
@@ -116,16 +106,16 @@ class AccelCommandSenderNodelet : public nodelet::Nodelet {
     updater_->setHardwareID(sink_ ? sink_->describe() : "none");
     updater_->add("ACC_CONTROL sender", this, &AccelCommandSenderNodelet::diagnose);
 
-    timer_ = nh.createTimer(ros::Duration(1.0 / rate_hz), &AccelCommandSenderNodelet::onTick, this);
-    NODELET_INFO("ACC_CONTROL sender: %.1f Hz, %s, %s%s", rate_hz,
+    timer_ = nh.createTimer(ros::Duration(1.0 / cfg.rate_hz), &AccelCommandSenderNodelet::onTick, this);
+    NODELET_INFO("ACC_CONTROL sender: %.1f Hz, %s, %s%s%s", cfg.rate_hz,
                  sender_->allow_list().describe().c_str(),
-                 cfg.read_only ? "READ-ONLY (transmitting nothing), " : "",
-                 sink_kind.c_str());
+                 cfg.gate.read_only ? "READ-ONLY (transmitting nothing), " : "", cfg.sink.c_str(),
+                 cfg.fcw_chime ? ", FCW chime on ACC_HUD" : "");
   }
 
   void onCommand(const AccelCommand::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    sender_->gate().onCommand(msg->header.stamp.toSec(), msg->accel_mps2);
+    sender_->gate().onCommand(msg->header.stamp.toSec(), msg->accel_mps2, msg->fcw);
   }
 
   void onCruise(const CruiseState::ConstPtr& msg) {
@@ -140,6 +130,7 @@ class AccelCommandSenderNodelet : public nodelet::Nodelet {
       last_ = sender_->tick(now.toSec());
       ++ticks_;
       if (last_.sent && publish_sent_) tx_pub_.publish(toMsg(last_.frame));
+      if (last_.hud_sent && publish_sent_) tx_pub_.publish(toMsg(last_.hud_frame));
     }
     updater_->update();
   }
@@ -180,6 +171,8 @@ class AccelCommandSenderNodelet : public nodelet::Nodelet {
                g.count(static_cast<GateReason>(i)));
     }
     stat.add("clamped", g.clamped_count());
+    stat.add("fcw", last_.decision.fcw);
+    stat.add("fcw_warnings", sender_->fcw_warnings());
     stat.add("engagements", g.engagements());
     stat.add("frames_sent", sender_->allow_list().sent());
     stat.add("frames_refused_by_allow_list", sender_->allow_list().refused());
