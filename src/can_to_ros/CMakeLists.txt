@@ -7,14 +7,13 @@ option(MW_SANITIZE "Build only the ROS-free core, its gtests and fuzzers under A
 
 # middleway_common: ParamCheck (header-only, for the ROS-free core) and, in the ROS layer,
 # ParamReader / failStart and middleway_add_nodelet_node().
-set(CAN_TO_ROS_ROS_COMPONENTS roscpp nodelet rosbag diagnostic_updater diagnostic_msgs rosgraph_msgs
-    geometry_msgs pluginlib)
-if(MW_SANITIZE)
-  find_package(catkin REQUIRED COMPONENTS message_generation std_msgs middleway_common)
-else()
-  find_package(catkin REQUIRED COMPONENTS message_generation std_msgs middleway_common
-               ${CAN_TO_ROS_ROS_COMPONENTS})
+set(CAN_TO_ROS_ROS_COMPONENTS "")
+if(NOT MW_SANITIZE)
+  set(CAN_TO_ROS_ROS_COMPONENTS diagnostic_msgs diagnostic_updater geometry_msgs nodelet pluginlib
+      rosbag rosgraph_msgs roscpp)
 endif()
+find_package(catkin REQUIRED COMPONENTS message_generation middleway_common std_msgs
+             ${CAN_TO_ROS_ROS_COMPONENTS})
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
@@ -23,10 +22,8 @@ add_message_files(FILES
   RadarTrack.msg RadarTracks.msg AccelCommand.msg)
 generate_messages(DEPENDENCIES std_msgs)
 
-# Generated codec headers (below) live in the build tree; other packages get them through catkin.
-file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
 catkin_package(
-  INCLUDE_DIRS include ${CMAKE_CURRENT_BINARY_DIR}/generated/include
+  INCLUDE_DIRS include
   LIBRARIES can_to_ros_core
   CATKIN_DEPENDS message_runtime std_msgs middleway_common)
 
@@ -53,7 +50,9 @@ if(NOT EXISTS "${MW_PYTHON}")
 endif()
 set(CAN_TO_ROS_GENERATOR "${CMAKE_CURRENT_SOURCE_DIR}/scripts/generate_codec.py")
 set(CAN_TO_ROS_RUNTIME_H "${CMAKE_CURRENT_SOURCE_DIR}/include/can_to_ros/core/codec_runtime.h")
-set(CAN_TO_ROS_GEN_INCLUDE "${CMAKE_CURRENT_BINARY_DIR}/generated/include")
+# Generated codec headers go to the devel space's include folder (next to the message headers),
+# which catkin puts on every package's include path.
+set(CAN_TO_ROS_GEN_INCLUDE "${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}")
 
 # can_to_ros_generate_codec(<dbc> <namespace> <header stem> <out var of the .cpp> [TOPICS f] [NON_STRICT])
 # Header: generated/include/can_to_ros/dbc/<stem>.h, namespace can_to_ros::<namespace>.
@@ -85,6 +84,8 @@ can_to_ros_generate_codec("${CAN_TO_ROS_DBC}" dbc codec CODEC_SRC TOPICS "${CAN_
 can_to_ros_generate_codec("${CMAKE_CURRENT_SOURCE_DIR}/dbc/rav4_tss2_strym_scales.dbc"
                           dbc_strym_scales codec_strym_scales CODEC_ALT_SRC)
 
+include_directories(include ${catkin_INCLUDE_DIRS})
+
 # ---------------------------------------------------------------------------------------------
 # ROS-free core (src/core, include/can_to_ros/core; never links roscpp): the codec, log, queue and
 # SocketCAN frame sources and sink, replay pacer, vehicle-state assembly, the receiver's and the
@@ -103,8 +104,8 @@ add_library(can_to_ros_core
   src/core/socketcan.cpp
   src/core/socketcan_source.cpp
   src/core/vehicle_state_assembler.cpp)
-target_include_directories(can_to_ros_core PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR}/include ${CAN_TO_ROS_GEN_INCLUDE} ${middleway_common_INCLUDE_DIRS})
+# (The core includes no ROS header and links no ROS library; on Debian ROS's headers sit in
+# /usr/include anyway, so an include path could not keep them out.)
 target_compile_options(can_to_ros_core PRIVATE -Wall -Wextra)
 target_compile_definitions(can_to_ros_core PUBLIC CAN_TO_ROS_HAVE_SOCKETCAN)
 set_target_properties(can_to_ros_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -172,8 +173,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(socketcan_test can_to_ros_core)
 
   # Differential test: random frames through the generated C++ and through cantools.
-  add_executable(can_to_ros_codec_probe test/codec_probe.cpp)
-  target_link_libraries(can_to_ros_codec_probe can_to_ros_test_codecs)
+  add_executable(can_to_ros_test_codec_probe test/codec_probe.cpp)
+  target_link_libraries(can_to_ros_test_codec_probe can_to_ros_test_codecs)
   set(diff_dbcs --dbc "dbc=${CAN_TO_ROS_DBC}"
       --dbc "dbc_strym_scales=${CMAKE_CURRENT_SOURCE_DIR}/dbc/rav4_tss2_strym_scales.dbc"
       --dbc "edge_dbc=${CMAKE_CURRENT_SOURCE_DIR}/test/data/codec_edge_cases.dbc")
@@ -194,7 +195,7 @@ if(CATKIN_ENABLE_TESTING)
   endif()
   add_test(NAME can_to_ros_differential_test
     COMMAND "${MW_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/test/differential_test.py"
-            --probe $<TARGET_FILE:can_to_ros_codec_probe> --frames 120000 ${diff_dbcs})
+            --probe $<TARGET_FILE:can_to_ros_test_codec_probe> --frames 120000 ${diff_dbcs})
 endif()
 
 
@@ -210,13 +211,13 @@ if(MW_SANITIZE)
   set(_corpus_of_candump_parser candump)
   set(_corpus_of_csv_parser csv)
   foreach(target frame_decoder candump_parser csv_parser)
-    add_executable(can_to_ros_fuzz_${target} fuzz/fuzz_${target}.cpp)
-    target_link_libraries(can_to_ros_fuzz_${target} can_to_ros_core)
-    target_link_options(can_to_ros_fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    add_executable(can_to_ros_test_fuzz_${target} fuzz/fuzz_${target}.cpp)
+    target_link_libraries(can_to_ros_test_fuzz_${target} can_to_ros_core)
+    target_link_options(can_to_ros_test_fuzz_${target} PRIVATE -fsanitize=fuzzer)
     set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus/${target})
     add_test(NAME can_to_ros_fuzz_${target}
       COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
-              sh -c "rm -rf '${work}' && mkdir -p '${work}' && cp '${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_corpus_of_${target}}'/* '${work}'/ && exec '$<TARGET_FILE:can_to_ros_fuzz_${target}>' -max_total_time=${CAN_TO_ROS_FUZZ_SECONDS} -max_len=4096 -print_final_stats=1 '${work}'")
+              sh -c "rm -rf '${work}' && mkdir -p '${work}' && cp '${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_corpus_of_${target}}'/* '${work}'/ && exec '$<TARGET_FILE:can_to_ros_test_fuzz_${target}>' -max_total_time=${CAN_TO_ROS_FUZZ_SECONDS} -max_len=4096 -print_final_stats=1 '${work}'")
   endforeach()
   return()
 endif()
@@ -224,7 +225,6 @@ endif()
 # ---------------------------------------------------------------------------------------------
 # ROS layer (src/ros, include/can_to_ros/ros): ONE nodelet library with both nodelets
 # (nodelets.xml), their standalone nodes, and the tools that touch ROS.
-include_directories(${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
 
 add_library(can_to_ros_nodelets
   src/ros/can_receiver_nodelet.cpp
@@ -278,13 +278,14 @@ install(TARGETS can_to_bag socketcan_bench can_to_ros_print_defaults
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch dbc data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/fetch_public_dbcs.py scripts/make_sample_drive.py
+catkin_install_python(PROGRAMS bench/compare_cantools.py scripts/fetch_public_dbcs.py
+                               scripts/generate_codec.py scripts/make_sample_drive.py
                                tools/compose_project_dbc.py
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-# The codec generator and the codec runtime it includes: other packages can generate a codec.
-install(PROGRAMS scripts/generate_codec.py DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
-install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-install(DIRECTORY ${CAN_TO_ROS_GEN_INCLUDE}/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+# Headers, the generated codec's among them (other packages decode with it).
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+# (install(CODE): the generated headers live in the devel space, outside this package's tree)
+install(CODE "file(INSTALL \"${CAN_TO_ROS_GEN_INCLUDE}/can_to_ros/dbc/codec.h\" \"${CAN_TO_ROS_GEN_INCLUDE}/can_to_ros/dbc/codec_strym_scales.h\" DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_INCLUDE_DESTINATION}/dbc\")")
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

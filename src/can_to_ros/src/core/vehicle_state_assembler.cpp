@@ -76,15 +76,15 @@ uint32_t VehicleStateAssembler::onFrame(const Frame& frame) {
 }
 
 void VehicleStateAssembler::apply(const dbc::Speed& m, double t_s) {
-  vehicle_.speed_mps = m.speed * kKphToMps;
+  vehicle_.speed_mps = m.speed * middleway::units::kMpsPerKph;
   vehicle_.stamp_s = t_s;
 }
 
 void VehicleStateAssembler::apply(const dbc::WheelSpeeds& m, double t_s) {
-  vehicle_.wheel_speed_fl_mps = m.wheel_speed_fl * kKphToMps;
-  vehicle_.wheel_speed_fr_mps = m.wheel_speed_fr * kKphToMps;
-  vehicle_.wheel_speed_rl_mps = m.wheel_speed_rl * kKphToMps;
-  vehicle_.wheel_speed_rr_mps = m.wheel_speed_rr * kKphToMps;
+  vehicle_.wheel_speed_fl_mps = m.wheel_speed_fl * middleway::units::kMpsPerKph;
+  vehicle_.wheel_speed_fr_mps = m.wheel_speed_fr * middleway::units::kMpsPerKph;
+  vehicle_.wheel_speed_rl_mps = m.wheel_speed_rl * middleway::units::kMpsPerKph;
+  vehicle_.wheel_speed_rr_mps = m.wheel_speed_rr * middleway::units::kMpsPerKph;
   vehicle_.stamp_s = t_s;
 }
 
@@ -99,7 +99,7 @@ void VehicleStateAssembler::apply(const dbc::PcmCruise& m, double t_s) {
 
 void VehicleStateAssembler::apply(const dbc::PcmCruise2& m, double t_s) {
   cruise_.main_on = m.main_on;
-  cruise_.set_speed_mps = static_cast<double>(m.set_speed) * kKphToMps;
+  cruise_.set_speed_mps = static_cast<double>(m.set_speed) * middleway::units::kMpsPerKph;
   vehicle_.brake_pressed = m.brake_pressed;
   vehicle_.stamp_s = t_s;
   cruise_.stamp_s = t_s;

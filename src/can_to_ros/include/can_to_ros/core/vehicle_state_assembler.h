@@ -7,16 +7,17 @@
 #include <cstdint>
 #include <limits>
 
-#include "can_to_ros/dbc/codec.h"
+#include <middleway_common/units.h>
+
+#include "can_to_ros/core/drive_mode.h"
 #include "can_to_ros/core/frame.h"
+#include "can_to_ros/dbc/codec.h"
 
 namespace can_to_ros {
 
-constexpr double kKphToMps = 1000.0 / 3600.0;
 constexpr double kNoLeadDistance_m = 252.0;  // DSU_CRUISE.LEAD_DISTANCE when there is no lead
 constexpr int kRadarTracks = 16;
 
-enum class DriveMode : uint8_t { kNormal = 0, kSport = 1, kEco = 2 };  // = VehicleState.msg
 
 struct VehicleStateData {
   double stamp_s = 0.0;

@@ -13,6 +13,11 @@
 
 namespace can_to_ros {
 
+// The one DriveMode (core/drive_mode.h) is VehicleState's DRIVE_MODE_* constants.
+static_assert(static_cast<uint8_t>(DriveMode::kNormal) == VehicleState::DRIVE_MODE_NORMAL, "DriveMode");
+static_assert(static_cast<uint8_t>(DriveMode::kSport) == VehicleState::DRIVE_MODE_SPORT, "DriveMode");
+static_assert(static_cast<uint8_t>(DriveMode::kEco) == VehicleState::DRIVE_MODE_ECO, "DriveMode");
+
 inline ros::Time toRosTime(double t_s) {
   ros::Time t;
   t.fromSec(t_s > 0 ? t_s : 0.0);
