@@ -284,8 +284,8 @@ catkin_install_python(PROGRAMS bench/compare_cantools.py scripts/fetch_public_db
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # Headers, the generated codec's among them (other packages decode with it).
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-# (install(CODE): the generated headers live in the devel space, outside this package's tree)
-install(CODE "file(INSTALL \"${CAN_TO_ROS_GEN_INCLUDE}/can_to_ros/dbc/codec.h\" \"${CAN_TO_ROS_GEN_INCLUDE}/can_to_ros/dbc/codec_strym_scales.h\" DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_INCLUDE_DESTINATION}/dbc\")")
+# (the generated codec headers in the devel include folder are installed with the message
+# headers by generate_messages)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
