@@ -23,6 +23,8 @@
   <build_depend>nlohmann-json-dev</build_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>python3-yaml</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelets.xml"/>
   </export>
