@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 option(MW_SANITIZE "build only the ROS-free core, its tests and fuzzers, with ASan/UBSan" OFF)
 
-set(ros_components message_generation std_msgs sensor_msgs)
+set(ros_components message_generation std_msgs sensor_msgs middleway_common)
 if(NOT MW_SANITIZE)
   list(APPEND ros_components roscpp roslib nodelet pluginlib diagnostic_updater diagnostic_msgs rosbag)
 endif()
@@ -28,25 +28,69 @@ endif()
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES gps2vsl_core
-  CATKIN_DEPENDS message_runtime std_msgs sensor_msgs)
+  CATKIN_DEPENDS message_runtime std_msgs sensor_msgs middleway_common)
 
-# ROS-free core: geometry, GPS input, gantry selection, feed parsing and the libcurl client.
+# ---- ROS-free core (src/core, include/gps2vsl/core): geometry, GPS input, heading, gantry
+# selection, feed parsing, the libcurl client and the node's configuration with its rules.
 add_library(gps2vsl_core
-  src/corridor.cpp src/gps_input.cpp src/heading.cpp src/gantry_selector.cpp
-  src/vsl_feed.cpp src/feed_client.cpp src/vsl_state_estimator.cpp)
-target_include_directories(gps2vsl_core PUBLIC include ${GEOGRAPHICLIB_INCLUDE_DIR})
+  src/core/corridor.cpp src/core/gps_input.cpp src/core/heading.cpp src/core/gantry_selector.cpp
+  src/core/vsl_feed.cpp src/core/feed_client.cpp src/core/vsl_state_estimator.cpp src/core/node_config.cpp)
+target_include_directories(gps2vsl_core PUBLIC include ${middleway_common_INCLUDE_DIRS} ${GEOGRAPHICLIB_INCLUDE_DIR})
 target_link_libraries(gps2vsl_core PUBLIC ${GEOGRAPHICLIB_LIBRARY} CURL::libcurl nlohmann_json::nlohmann_json
   Threads::Threads)
-
 target_compile_options(gps2vsl_core PRIVATE -Wall -Wextra)
 
+# ---- Tools (src/tools).
+add_executable(gps2vsl_print_defaults src/tools/print_defaults.cpp)
+target_link_libraries(gps2vsl_print_defaults gps2vsl_core)
+
 if(NOT MW_SANITIZE)
-  include(cmake/ros_layer.cmake OPTIONAL)
+  # ---- ROS layer (src/ros): the nodelet, its standalone node.
+  # VslState's float64 constants are not constexpr in gencpp's header; the ROS layer
+  # static_asserts the values written in the .msg against middleway_common/units.h.
+  file(STRINGS msg/VslState.msg vsl_state_constants REGEX "^float64 [A-Z_]+ *= *[0-9.]+")
+  set(msg_constant_defs "")
+  foreach(line ${vsl_state_constants})
+    string(REGEX REPLACE "^float64 ([A-Z_]+) *= *([0-9.]+).*" "GPS2VSL_MSG_\\1=\\2" def "${line}")
+    list(APPEND msg_constant_defs "${def}")
+  endforeach()
+
+  add_library(gps2vsl_nodelet src/ros/gps2vsl_nodelet.cpp)
+  target_include_directories(gps2vsl_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(gps2vsl_nodelet gps2vsl_core ${catkin_LIBRARIES})
+  target_compile_definitions(gps2vsl_nodelet PRIVATE ${msg_constant_defs})
+  target_compile_options(gps2vsl_nodelet PRIVATE -Wall -Wextra)
+  add_dependencies(gps2vsl_nodelet ${PROJECT_NAME}_generate_messages_cpp)
+
+  # `rosrun gps2vsl gps2vsl`: the nodelet alone in its own process (exits 1 on a refused start).
+  middleway_add_nodelet_node(gps2vsl_node NODELET_TYPE gps2vsl/Gps2VslNodelet LIBRARY gps2vsl_nodelet
+    NODE_NAME gps2vsl)
+  set_target_properties(gps2vsl_node PROPERTIES OUTPUT_NAME gps2vsl)
+
+  add_executable(gps_csv_to_bag src/tools/gps_csv_to_bag.cpp)
+  target_include_directories(gps_csv_to_bag PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(gps_csv_to_bag gps2vsl_core ${catkin_LIBRARIES})
+
+  install(TARGETS gps2vsl_nodelet
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS gps_csv_to_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 endif()
 
+# ---- Install: the core library and headers (other packages link them), tools, the feed
+# server, launch files and the corridor data the node loads.
+install(TARGETS gps2vsl_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(TARGETS gps2vsl_print_defaults RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 catkin_install_python(PROGRAMS scripts/vsl_feed_server DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY data launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION} OPTIONAL)
+install(DIRECTORY data launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
+# ---- Tests (test/).
 if(CATKIN_ENABLE_TESTING)
   set(gps2vsl_test_defs GPS2VSL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       GPS2VSL_FEED_SERVER="${CMAKE_CURRENT_SOURCE_DIR}/scripts/vsl_feed_server"
@@ -64,19 +108,25 @@ if(CATKIN_ENABLE_TESTING)
       target_link_libraries(gps2vsl_fuzz_${f} gps2vsl_core)
       add_test(NAME gps2vsl_fuzz_${f} COMMAND gps2vsl_fuzz_${f} -max_total_time=20 -rss_limit_mb=1024)
     endforeach()
+  else()
+    find_package(rostest REQUIRED)
+    add_rostest(test/gps2vsl_replay.test)
+    add_rostest(test/gps2vsl_faults.test)
+    add_test(NAME gps2vsl_pytest_feed_server
+      COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_feed_server.py)
+    # launch/gps2vsl_params.yaml against NodeConfig's defaults.
+    add_test(NAME gps2vsl_pytest_defaults
+      COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_defaults.py)
+    set_tests_properties(gps2vsl_pytest_defaults PROPERTIES
+      ENVIRONMENT "GPS2VSL_PRINT_DEFAULTS=$<TARGET_FILE:gps2vsl_print_defaults>")
   endif()
 endif()
 
-# Benchmarks: built, never run by ctest.
+# ---- Benchmarks (bench/): built, never run by ctest.
 find_package(benchmark QUIET)
 if(benchmark_FOUND AND NOT MW_SANITIZE)
   add_executable(gps2vsl_bench_core bench/bench_core.cpp)
   target_link_libraries(gps2vsl_bench_core gps2vsl_core benchmark::benchmark)
   target_compile_definitions(gps2vsl_bench_core PRIVATE GPS2VSL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   set_target_properties(gps2vsl_bench_core PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/gps2vsl)
-endif()
-
-if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
-  add_test(NAME gps2vsl_pytest_feed_server
-    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_feed_server.py)
 endif()

@@ -25,6 +25,7 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <depend>rosbag</depend>
+  <depend>middleway_common</depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>

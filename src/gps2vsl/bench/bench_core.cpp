@@ -1,6 +1,6 @@
 // Google Benchmark of the per-fix work (built, not run by ctest):
 //   devel/lib/gps2vsl/gps2vsl_bench_core
-#include "gps2vsl/vsl_state_estimator.hpp"
+#include "gps2vsl/core/vsl_state_estimator.hpp"
 
 #include <benchmark/benchmark.h>
 

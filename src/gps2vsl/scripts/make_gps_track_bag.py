@@ -23,11 +23,12 @@ import sys
 
 import rosbag
 import rospy
+from gps2vsl.msg import VslState
 from sensor_msgs.msg import NavSatFix, NavSatStatus
 
 RATE_HZ = 5.0
 SPEED_MPS = 30.0
-MPM = 1609.344
+MPM = VslState.METERS_PER_MILE  # the message constant: one definition of the unit
 T0_S = 100.0
 RIGHT_OFFSET_M = 8.0
 NOISE_M = 1.5

@@ -1,5 +1,5 @@
 // libFuzzer: parse_feed must never crash or throw on any body, in either layout.
-#include "gps2vsl/vsl_feed.hpp"
+#include "gps2vsl/core/vsl_feed.hpp"
 
 #include <cstddef>
 #include <cstdint>

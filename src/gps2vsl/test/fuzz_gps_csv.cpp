@@ -1,5 +1,5 @@
 // libFuzzer: the GPS CSV reader either reads or throws std::runtime_error, nothing else.
-#include "gps2vsl/gps_input.hpp"
+#include "gps2vsl/core/gps_input.hpp"
 
 #include <cstddef>
 #include <cstdint>

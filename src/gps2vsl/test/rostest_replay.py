@@ -84,7 +84,7 @@ class Replay(unittest.TestCase):
                 mph for i, (ts, mph) in enumerate(rows)
                 if ts <= t and (i + 1 == len(rows) or rows[i + 1][0] >= t - self.staleness_s - 1.0)}
             self.assertIn(int(m.posted_limit_mph), allowed, f"t={t:.1f} gantry {m.gantry_id}")
-            self.assertAlmostEqual(m.posted_limit_mps, m.posted_limit_mph * 0.44704, places=9)
+            self.assertAlmostEqual(m.posted_limit_mps, m.posted_limit_mph * VslState.MPS_PER_MPH, places=9)
             self.assertGreaterEqual(m.age_s, 0.0)
             self.assertLessEqual(m.age_s, self.staleness_s)
             self.assertEqual(m.invalid_reason, "")

@@ -1,8 +1,8 @@
 // Shared helpers of the gtests: the package's real corridor data and tracks along it.
 #pragma once
 
-#include "gps2vsl/corridor.hpp"
-#include "gps2vsl/gps_input.hpp"
+#include "gps2vsl/core/corridor.hpp"
+#include "gps2vsl/core/gps_input.hpp"
 
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 // The libcurl client against the package's own feed server on loopback, in every fault mode.
-#include "gps2vsl/feed_client.hpp"
-#include "gps2vsl/vsl_feed.hpp"
+#include "gps2vsl/core/feed_client.hpp"
+#include "gps2vsl/core/vsl_feed.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "gps2vsl/gps_input.hpp"
+#include "gps2vsl/core/gps_input.hpp"
 
 #include <gtest/gtest.h>
 

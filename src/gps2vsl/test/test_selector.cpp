@@ -1,6 +1,6 @@
 // Gantry selection on the real corridor: tracks along the real mile-marker line, the real
 // gantry table and polygon, through the whole estimator.
-#include "gps2vsl/vsl_state_estimator.hpp"
+#include "gps2vsl/core/vsl_state_estimator.hpp"
 #include "test_data.hpp"
 
 #include <GeographicLib/Geodesic.hpp>

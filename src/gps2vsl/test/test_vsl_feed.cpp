@@ -1,4 +1,4 @@
-#include "gps2vsl/vsl_feed.hpp"
+#include "gps2vsl/core/vsl_feed.hpp"
 
 #include <gtest/gtest.h>
 

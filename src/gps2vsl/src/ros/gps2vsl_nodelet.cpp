@@ -1,8 +1,9 @@
 // ROS layer of gps2vsl: owns topics, parameters, time and diagnostics; all logic is in
 // gps2vsl_core. The feed is fetched by FeedClient's worker thread: callbacks here only raise
 // a request flag and take in finished results.
-#include "gps2vsl/feed_client.hpp"
-#include "gps2vsl/vsl_state_estimator.hpp"
+#include "gps2vsl/core/feed_client.hpp"
+#include "gps2vsl/core/node_config.hpp"
+#include "gps2vsl/core/vsl_state_estimator.hpp"
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <gps2vsl/VslState.h>
@@ -15,10 +16,23 @@
 #include <std_msgs/Float64.h>
 #include <std_msgs/Int32.h>
 
+#include <middleway_common/ros_params.h>
+#include <middleway_common/units.h>
+
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 
 namespace gps2vsl {
+
+// Python reads the units and directions from the message's constants: they must be these.
+// (gencpp makes float64 constants non-constexpr, so the values come from VslState.msg itself,
+// read by CMake into GPS2VSL_MSG_*.)
+static_assert(GPS2VSL_MSG_MPS_PER_MPH == middleway::units::kMpsPerMph, "VslState.MPS_PER_MPH != units.h");
+static_assert(GPS2VSL_MSG_METERS_PER_MILE == middleway::units::kMetersPerMile, "VslState.METERS_PER_MILE != units.h");
+static_assert(gps2vsl::VslState::DIRECTION_UNKNOWN == static_cast<int>(Direction::Unknown), "VslState.DIRECTION_*");
+static_assert(gps2vsl::VslState::DIRECTION_EAST == static_cast<int>(Direction::East), "VslState.DIRECTION_*");
+static_assert(gps2vsl::VslState::DIRECTION_WEST == static_cast<int>(Direction::West), "VslState.DIRECTION_*");
 
 class Gps2VslNodelet : public nodelet::Nodelet {
  public:
@@ -28,59 +42,43 @@ class Gps2VslNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    const std::string data = ros::package::getPath("gps2vsl") + "/data/";
-    EstimatorConfig cfg;
-    pnh.param("staleness_s", cfg.staleness_s, 15.0);
-    pnh.param("gps_timeout_s", cfg.gps_timeout_s, 2.0);
-    pnh.param("heading_min_distance_m", cfg.heading.min_distance_m, 15.0);
-    pnh.param("gantry_range_m", cfg.selector.range_m, 0.15 * kMetersPerMile);
-    pnh.param("gps_max_speed_mps", cfg.gps.max_speed_mps, 70.0);
-    pnh.param("gps_jump_slack_m", cfg.gps.jump_slack_m, 500.0);
-    double max_angle_deg;
-    pnh.param("direction_max_angle_deg", max_angle_deg, 60.0);
-    cfg.direction_max_angle_rad = max_angle_deg * kPi / 180.0;
-    std::string mm_file, gantry_file, polygon_file, layout;
-    pnh.param<std::string>("mm_locations_file", mm_file, data + "mm_locations.csv");
-    pnh.param<std::string>("gantries_file", gantry_file, data + "gantries.csv");
-    pnh.param<std::string>("polygon_file", polygon_file, data + "corridor_polygon.json");
-    pnh.param<std::string>("feed_layout", layout, "deployed");
-    int id_field, mph_field;
-    pnh.param("feed_id_field", id_field, 2);
-    pnh.param("feed_mph_field", mph_field, 9);
-    pnh.param("min_mph", rule_.min_mph, 30);
-    pnh.param("max_mph", rule_.max_mph, 70);
-    pnh.param("step_mph", rule_.step_mph, 5);
-    pnh.param("fetch_period_s", fetch_period_s_, 5.0);
-    double rate_hz;
-    pnh.param("publish_rate_hz", rate_hz, 10.0);
-    FeedClientConfig feed;
-    pnh.param<std::string>("feed_url", feed.url, "http://127.0.0.1:8765/vsl");
-    pnh.param("connect_timeout_s", feed.connect_timeout_s, 2.0);
-    pnh.param("total_timeout_s", feed.total_timeout_s, 3.0);
-    int max_body;
-    pnh.param("max_body_bytes", max_body, 1 << 20);
-    feed.max_body_bytes = static_cast<std::size_t>(std::max(1024, max_body));
-    pnh.param("verify_tls", feed.verify_tls, true);
-    pnh.param<std::string>("ca_file", feed.ca_file, "");
-    bool deployed_topics;
-    pnh.param("deployed_topics", deployed_topics, false);
-    if (id_field < 0 || mph_field < 0 || rate_hz <= 0 || fetch_period_s_ <= 0)
-      throw std::runtime_error("gps2vsl: feed_id_field/feed_mph_field must be >= 0, rates and periods > 0");
-    format_ = FeedFormat{parse_layout(layout), static_cast<std::size_t>(id_field), static_cast<std::size_t>(mph_field)};
+    // Defaults are NodeConfig's; parameters override them. Nothing starts on a bad value.
+    NodeConfig cfg;
+    middleway::ParamReader reader(pnh);
+    for_each_parameter(cfg, [&reader](const char* name, auto& field) { reader.get(name, field); });
+    std::string layout = to_string(cfg.format.layout);
+    reader.get("feed_layout", layout);
+    reader.warnUnknown();
+    middleway::ParamCheck check = cfg.validate();
     try {
-      est_ = std::make_unique<VslStateEstimator>(MileMarkerLine::from_csv_file(mm_file), Geofence::from_json_file(polygon_file),
-                                                 GantryMap::from_csv_file(gantry_file), cfg);
-    } catch (const std::exception& e) {
-      NODELET_FATAL("gps2vsl: cannot load the corridor data: %s", e.what());
-      throw;
+      cfg.format.layout = parse_layout(layout);
+    } catch (const std::invalid_argument&) {
+      check.require(false, "parameter 'feed_layout' = '" + layout + "': must be 'deployed' or 'project'");
     }
-    client_ = std::make_unique<FeedClient>(feed);
-    if (!feed.verify_tls) NODELET_WARN("gps2vsl: TLS certificate verification is OFF (verify_tls false)");
+    if (!middleway::acceptOrFailStart("gps2vsl", reader, check)) return;
+
+    const std::string data = ros::package::getPath("gps2vsl") + "/data/";
+    const auto or_data = [&data](const std::string& file, const char* name) { return file.empty() ? data + name : file; };
+    try {
+      est_ = std::make_unique<VslStateEstimator>(MileMarkerLine::from_csv_file(or_data(cfg.mm_locations_file, "mm_locations.csv")),
+                                                 Geofence::from_json_file(or_data(cfg.polygon_file, "corridor_polygon.json")),
+                                                 GantryMap::from_csv_file(or_data(cfg.gantries_file, "gantries.csv")),
+                                                 cfg.estimator);
+    } catch (const std::exception& e) {
+      middleway::failStart(std::string("gps2vsl: cannot load the corridor data: ") + e.what());
+      return;
+    }
+    format_ = cfg.format;
+    rule_ = cfg.rule;
+    fetch_period_s_ = cfg.fetch_period_s;
+    client_ = std::make_unique<FeedClient>(cfg.feed);
+    if (!cfg.feed.verify_tls) NODELET_WARN("gps2vsl: TLS certificate verification is OFF (verify_tls false)");
     NODELET_INFO("gps2vsl: %zu gantries, feed %s (%s layout), fetch every %.1f s, stale after %.1f s",
-                 est_->gantries().all().size(), feed.url.c_str(), layout.c_str(), fetch_period_s_, cfg.staleness_s);
+                 est_->gantries().all().size(), cfg.feed.url.c_str(), layout.c_str(), fetch_period_s_,
+                 cfg.estimator.staleness_s);
 
     state_pub_ = nh.advertise<gps2vsl::VslState>("vsl/state", 10);
-    if (deployed_topics) {
+    if (cfg.deployed_topics) {
       // The deployed system's names (documented mapping in README.md).
       set_speed_pub_ = nh.advertise<std_msgs::Float64>("vsl/set_speed", 10);
       gantry_pub_ = nh.advertise<std_msgs::Int32>("vsl/latest_gantry", 10);
@@ -92,7 +90,7 @@ class Gps2VslNodelet : public nodelet::Nodelet {
     diag_.add("GPS", this, &Gps2VslNodelet::diagGps);
     diag_.add("VSL feed", this, &Gps2VslNodelet::diagFeed);
     diag_.add("VSL state", this, &Gps2VslNodelet::diagState);
-    timer_ = nh.createTimer(ros::Duration(1.0 / rate_hz), &Gps2VslNodelet::onTimer, this);
+    timer_ = nh.createTimer(ros::Duration(1.0 / cfg.publish_rate_hz), &Gps2VslNodelet::onTimer, this);
   }
 
   void onFix(const sensor_msgs::NavSatFix::ConstPtr& msg) {
@@ -237,7 +235,7 @@ class Gps2VslNodelet : public nodelet::Nodelet {
   std::unique_ptr<FeedClient> client_;
   FeedFormat format_;
   LimitRule rule_;
-  double fetch_period_s_ = 5.0, last_request_s_ = -1e300, last_fetch_duration_s_ = 0.0;
+  double fetch_period_s_ = 0.0 /* NodeConfig's */, last_request_s_ = -1e300, last_fetch_duration_s_ = 0.0;
   ros::Time last_fix_stamp_;
   VslStateCore last_state_;
   std::string last_reason_, last_fetch_detail_;

@@ -15,6 +15,7 @@ enum class FeedLayout : std::uint8_t {
 };
 // "deployed" or "project"; throws std::invalid_argument otherwise.
 FeedLayout parse_layout(const std::string& name);
+const char* to_string(FeedLayout layout);  // the name parse_layout reads
 
 struct FeedFormat {
   FeedLayout layout = FeedLayout::Deployed;

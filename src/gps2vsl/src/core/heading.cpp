@@ -1,4 +1,4 @@
-#include "gps2vsl/heading.hpp"
+#include "gps2vsl/core/heading.hpp"
 
 #include <GeographicLib/Geodesic.hpp>
 

@@ -1,7 +1,7 @@
 // Converts a libpanda/strym GPS CSV log to a bag of sensor_msgs/NavSatFix on /gps/fix, for
 // replay: `rosrun gps2vsl gps_csv_to_bag IN.csv OUT.bag [topic]`. Void fixes ('V') are kept
 // with status NO_FIX so that the node counts them as it would live.
-#include "gps2vsl/gps_input.hpp"
+#include "gps2vsl/core/gps_input.hpp"
 
 #include <rosbag/bag.h>
 #include <sensor_msgs/NavSatFix.h>

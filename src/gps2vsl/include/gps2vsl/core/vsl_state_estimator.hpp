@@ -1,11 +1,11 @@
 // The whole gps2vsl pipeline without ROS: fixes in, feed outcomes in, the state out.
 #pragma once
 
-#include "gps2vsl/corridor.hpp"
-#include "gps2vsl/gantry_selector.hpp"
-#include "gps2vsl/gps_input.hpp"
-#include "gps2vsl/heading.hpp"
-#include "gps2vsl/vsl_feed.hpp"
+#include "gps2vsl/core/corridor.hpp"
+#include "gps2vsl/core/gantry_selector.hpp"
+#include "gps2vsl/core/gps_input.hpp"
+#include "gps2vsl/core/heading.hpp"
+#include "gps2vsl/core/vsl_feed.hpp"
 
 #include <limits>
 #include <string>
@@ -16,7 +16,7 @@ struct EstimatorConfig {
   GpsValidatorConfig gps;
   HeadingConfig heading;
   GantrySelectorConfig selector;
-  double direction_max_angle_rad = 60.0 * kPi / 180.0;
+  double direction_max_angle_deg = 60.0;  // from the road bearing: east or west, else unknown
   double staleness_s = 15.0;
   double gps_timeout_s = 2.0;  // no accepted fix for longer: the state is invalid
 };

@@ -1,7 +1,7 @@
 // Which gantry's posted limit applies to the car: the rule of the deployment.
 #pragma once
 
-#include "gps2vsl/corridor.hpp"
+#include "gps2vsl/core/corridor.hpp"
 
 namespace gps2vsl {
 

@@ -1,4 +1,4 @@
-#include "gps2vsl/corridor.hpp"
+#include "gps2vsl/core/corridor.hpp"
 
 #include <GeographicLib/Geodesic.hpp>
 #include <nlohmann/json.hpp>

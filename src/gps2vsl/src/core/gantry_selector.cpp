@@ -1,4 +1,4 @@
-#include "gps2vsl/gantry_selector.hpp"
+#include "gps2vsl/core/gantry_selector.hpp"
 
 #include <cmath>
 

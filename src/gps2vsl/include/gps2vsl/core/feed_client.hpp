@@ -14,7 +14,7 @@
 namespace gps2vsl {
 
 struct FeedClientConfig {
-  std::string url;                    // http:// or https://
+  std::string url = "http://127.0.0.1:8765/vsl";  // http:// or https:// (the feed server's default)
   double connect_timeout_s = 2.0;
   double total_timeout_s = 3.0;       // whole transfer, connect included
   std::size_t max_body_bytes = 1 << 20;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <GeographicLib/LocalCartesian.hpp>
+#include <middleway_common/units.h>
 
 #include <cstdint>
 #include <istream>
@@ -11,8 +12,9 @@
 
 namespace gps2vsl {
 
-constexpr double kMetersPerMile = 1609.344;
-constexpr double kMpsPerMph = 0.44704;
+// The workspace's one definition of the units (middleway_common/units.h), named here unqualified.
+using middleway::units::kMetersPerMile;
+using middleway::units::kMpsPerMph;
 constexpr double kPi = 3.14159265358979323846;
 
 struct LatLon {

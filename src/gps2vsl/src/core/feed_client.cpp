@@ -1,4 +1,4 @@
-#include "gps2vsl/feed_client.hpp"
+#include "gps2vsl/core/feed_client.hpp"
 
 #include <curl/curl.h>
 

@@ -1,4 +1,4 @@
-#include "gps2vsl/vsl_state_estimator.hpp"
+#include "gps2vsl/core/vsl_state_estimator.hpp"
 
 #include <cmath>
 #include <limits>
@@ -39,7 +39,7 @@ FixVerdict VslStateEstimator::on_fix(const GpsFix& fix) {
     const auto proj = line_.project(fix.position);
     vehicle_mm_ = proj.mile_marker;
     if (heading_.update(fix.position)) {
-      const Direction d = classify_direction(heading_.heading_rad(), proj.road_bearing_rad, cfg_.direction_max_angle_rad);
+      const Direction d = classify_direction(heading_.heading_rad(), proj.road_bearing_rad, cfg_.direction_max_angle_deg * kPi / 180.0);
       if (d != Direction::Unknown) direction_ = d;  // across the road (a ramp): keep the last
     }
   } else {

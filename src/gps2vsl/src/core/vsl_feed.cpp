@@ -1,4 +1,4 @@
-#include "gps2vsl/vsl_feed.hpp"
+#include "gps2vsl/core/vsl_feed.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -16,6 +16,8 @@ FeedLayout parse_layout(const std::string& name) {
   if (name == "project") return FeedLayout::Project;
   throw std::invalid_argument("feed layout must be 'deployed' or 'project', not '" + name + "'");
 }
+
+const char* to_string(FeedLayout layout) { return layout == FeedLayout::Project ? "project" : "deployed"; }
 
 std::string LimitRule::check(double mph) const {
   std::ostringstream why;

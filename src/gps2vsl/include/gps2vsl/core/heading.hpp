@@ -1,7 +1,13 @@
-// Direction of travel from the GPS track.
+// Direction of travel from the GPS track: the workspace's one heading estimator (vsl_viz uses
+// it too).
+//
+// Convention, for every angle in this header: a compass bearing, CLOCKWISE FROM NORTH, in
+// RADIANS, in [0, 2 pi): north 0, east pi/2, south pi, west 3 pi/2 (as GeographicLib's azimuth
+// and as NMEA course over ground, but in radians). Not the math convention (counter-clockwise
+// from east): convert with  math_rad = pi/2 - heading_rad.
 #pragma once
 
-#include "gps2vsl/corridor.hpp"
+#include "gps2vsl/core/corridor.hpp"
 
 namespace gps2vsl {
 

@@ -1,7 +1,7 @@
 // GPS fixes as the core sees them, their validation, and the libpanda/strym GPS CSV reader.
 #pragma once
 
-#include "gps2vsl/corridor.hpp"
+#include "gps2vsl/core/corridor.hpp"
 
 #include <cstdint>
 #include <istream>
