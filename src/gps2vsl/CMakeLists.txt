@@ -119,6 +119,11 @@ if(CATKIN_ENABLE_TESTING)
       COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_defaults.py)
     set_tests_properties(gps2vsl_pytest_defaults PROPERTIES
       ENVIRONMENT "GPS2VSL_PRINT_DEFAULTS=$<TARGET_FILE:gps2vsl_print_defaults>")
+    # The standalone node refuses every bad parameter value (own rosmaster on a free port).
+    add_test(NAME gps2vsl_pytest_params
+      COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_params.py)
+    set_tests_properties(gps2vsl_pytest_params PROPERTIES
+      ENVIRONMENT "GPS2VSL_NODE=$<TARGET_FILE:gps2vsl_node>")
   endif()
 endif()
 

@@ -22,6 +22,18 @@ bool getUnsigned(ParamReader& reader, const std::string& name, U& value,
 }
 }  // namespace
 
+bool ParamReader::get(const std::string& name, int& value) {
+  declare(name);
+  if (!pnh_.hasParam(name)) return false;
+  XmlRpc::XmlRpcValue raw;
+  if (!pnh_.getParam(name, raw) || raw.getType() != XmlRpc::XmlRpcValue::TypeInt) {
+    errors_.push_back("parameter '" + pnh_.resolveName(name) + "' has the wrong type");
+    return false;
+  }
+  value = static_cast<int>(raw);
+  return true;
+}
+
 bool ParamReader::get(const std::string& name, unsigned& value) {
   return getUnsigned(*this, name, value, errors_, pnh_);
 }

@@ -51,8 +51,10 @@ def test_bad_gain_refused(master, value):
     assert "parameter 'gain' = " in r.stderr + r.stdout
 
 
-def test_wrong_type_refused(master):
-    r = run(master, count="two")
+@pytest.mark.parametrize("value", ["two", "2.5", "4.0", ".nan"])
+def test_wrong_type_refused(master, value):
+    # roscpp's getParam(int&) rounds a double (2.5 -> 3) and makes NaN INT_MIN: refused instead
+    r = run(master, count=value)
     assert r.returncode == 1
     assert "/probe/count' has the wrong type" in r.stderr + r.stdout
 

@@ -62,6 +62,13 @@ FetchResult FeedClient::fetch_once(const FeedClientConfig& cfg, const std::atomi
     r.error = "curl_easy_init failed";
     return r;
   }
+  // libcurl reads 0 ms as "no timeout": never hand it one (NodeConfig::validate refuses them too).
+  if (!(cfg.connect_timeout_s >= 0.001 && cfg.connect_timeout_s <= 3600.0 && cfg.total_timeout_s >= 0.001 &&
+        cfg.total_timeout_s <= 3600.0)) {
+    curl_easy_cleanup(curl);
+    r.error = "timeouts must be finite and in [0.001, 3600] s";
+    return r;
+  }
   Transfer t{{}, cfg.max_body_bytes, false, abort_flag};
   char errbuf[CURL_ERROR_SIZE] = {0};
   curl_easy_setopt(curl, CURLOPT_URL, cfg.url.c_str());

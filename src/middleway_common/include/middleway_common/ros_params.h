@@ -36,6 +36,9 @@ class ParamReader {
     return true;
   }
 
+  // An int must be an integer on the server: roscpp's getParam(int&) would round a double
+  // (30.5 -> 30) and turn NaN or inf into INT_MIN, so a float is a wrong type here.
+  bool get(const std::string& name, int& value);
   // unsigned and 64-bit fields are read as int and range-checked by the caller's validate()
   bool get(const std::string& name, unsigned& value);
   bool get(const std::string& name, std::size_t& value);
