@@ -129,9 +129,12 @@ class Gps2VslNodelet : public nodelet::Nodelet {
         o.parse = parse_feed(r->body, format_, rule_);
         o.ok = o.parse.ok;
         if (!o.parse.ok) o.error = o.parse.error;
-        if (o.parse.rows_out_of_range + o.parse.rows_wrong_type > 0)
-          NODELET_WARN_THROTTLE(10.0, "gps2vsl: feed rows rejected: %zu out of range, %zu wrong type",
-                                o.parse.rows_out_of_range, o.parse.rows_wrong_type);
+        if (o.parse.rows_out_of_range + o.parse.rows_wrong_type + o.parse.rows_not_integer + o.parse.rows_conflicting > 0)
+          NODELET_WARN_THROTTLE(10.0,
+                                "gps2vsl: feed rows rejected: %zu out of range, %zu wrong type, %zu not a plain integer, "
+                                "%zu conflicting",
+                                o.parse.rows_out_of_range, o.parse.rows_wrong_type, o.parse.rows_not_integer,
+                                o.parse.rows_conflicting);
       }
       if (!o.ok)
         NODELET_WARN_THROTTLE(10.0, "gps2vsl: feed fetch failed: %s (%s)", o.error.c_str(),
@@ -202,12 +205,23 @@ class Gps2VslNodelet : public nodelet::Nodelet {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no response yet");
     else if (!lim.last_error().empty())
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "last fetch failed: " + lim.last_error());
+    else if (!lim.conflicts().empty())
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                 "conflicting rows for gantry " + std::to_string(lim.conflicts().begin()->first) + ": " +
+                     lim.conflicts().begin()->second + " (its limit is invalid)");
     else
       st.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
     st.add("fetches", c.fetches);
     st.add("fetch errors", c.fetch_errors);
     st.add("rows rejected out of range", c.rows_out_of_range);
     st.add("rows rejected wrong type", c.rows_wrong_type);
+    st.add("rows rejected not a plain integer", c.rows_not_integer);
+    st.add("rows conflicting", c.rows_conflicting);
+    st.add("rows duplicate (identical, kept)", c.rows_duplicate);
+    std::string conflicts;
+    for (const auto& [id, values] : lim.conflicts())
+      conflicts += (conflicts.empty() ? "" : "; ") + std::to_string(id) + ": " + values;
+    st.add("gantries with conflicting rows", conflicts.empty() ? "none" : conflicts);
     st.add("requests merged while busy", client_->requests_merged());
     st.add("last fetch duration s", last_fetch_duration_s_);
     st.add("last transport error", last_fetch_detail_);
