@@ -3,12 +3,15 @@ project(gps2vsl)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+#catkin_lint: ignore_once global_var_collision
+# (MW_SANITIZE is the workspace's one switch for the sanitizer build, the same in every package)
 option(MW_SANITIZE "build only the ROS-free core, its tests and fuzzers, with ASan/UBSan" OFF)
 
 set(ros_components message_generation std_msgs sensor_msgs middleway_common)
 if(NOT MW_SANITIZE)
   list(APPEND ros_components roscpp roslib nodelet pluginlib diagnostic_updater diagnostic_msgs rosbag)
 endif()
+list(SORT ros_components)
 find_package(catkin REQUIRED COMPONENTS ${ros_components})
 find_package(CURL REQUIRED)
 find_package(Threads REQUIRED)
@@ -27,22 +30,27 @@ endif()
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES gps2vsl_core
-  CATKIN_DEPENDS message_runtime std_msgs sensor_msgs middleway_common)
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS message_runtime middleway_common sensor_msgs std_msgs)
 
 # ---- ROS-free core (src/core, include/gps2vsl/core): geometry, GPS input, heading, gantry
 # selection, feed parsing, the libcurl client and the node's configuration with its rules.
-add_library(gps2vsl_core
-  src/core/corridor.cpp src/core/gps_input.cpp src/core/heading.cpp src/core/gantry_selector.cpp
-  src/core/vsl_feed.cpp src/core/feed_client.cpp src/core/vsl_state_estimator.cpp src/core/node_config.cpp)
-target_include_directories(gps2vsl_core PUBLIC include ${middleway_common_INCLUDE_DIRS} ${GEOGRAPHICLIB_INCLUDE_DIR})
-target_link_libraries(gps2vsl_core PUBLIC ${GEOGRAPHICLIB_LIBRARY} CURL::libcurl nlohmann_json::nlohmann_json
+add_library(${PROJECT_NAME}_core
+  src/core/corridor.cpp src/core/feed_client.cpp src/core/gantry_selector.cpp src/core/gps_input.cpp
+  src/core/heading.cpp src/core/node_config.cpp src/core/vsl_feed.cpp src/core/vsl_state_estimator.cpp)
+# Users of the core (vsl_viz, middleway_sim link the target) need units.h and GeographicLib's
+# headers, which the core's own headers include.
+# (The ROS layer's ${catkin_INCLUDE_DIRS} has middleway_common's too: not a mistake.)
+#catkin_lint: ignore_once external_interface_path
+#catkin_lint: ignore duplicate_include_path[pkg=middleway_common]
+target_include_directories(${PROJECT_NAME}_core PUBLIC include ${middleway_common_INCLUDE_DIRS} ${GEOGRAPHICLIB_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${GEOGRAPHICLIB_LIBRARY} CURL::libcurl nlohmann_json::nlohmann_json
   Threads::Threads)
-target_compile_options(gps2vsl_core PRIVATE -Wall -Wextra)
+target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 
 # ---- Tools (src/tools).
-add_executable(gps2vsl_print_defaults src/tools/print_defaults.cpp)
-target_link_libraries(gps2vsl_print_defaults gps2vsl_core)
+add_executable(${PROJECT_NAME}_print_defaults src/tools/print_defaults.cpp)
+target_link_libraries(${PROJECT_NAME}_print_defaults ${PROJECT_NAME}_core)
 
 if(NOT MW_SANITIZE)
   # ---- ROS layer (src/ros): the nodelet, its standalone node.
@@ -55,23 +63,23 @@ if(NOT MW_SANITIZE)
     list(APPEND msg_constant_defs "${def}")
   endforeach()
 
-  add_library(gps2vsl_nodelet src/ros/gps2vsl_nodelet.cpp)
-  target_include_directories(gps2vsl_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(gps2vsl_nodelet gps2vsl_core ${catkin_LIBRARIES})
-  target_compile_definitions(gps2vsl_nodelet PRIVATE ${msg_constant_defs})
-  target_compile_options(gps2vsl_nodelet PRIVATE -Wall -Wextra)
-  add_dependencies(gps2vsl_nodelet ${PROJECT_NAME}_generate_messages_cpp)
+  add_library(${PROJECT_NAME}_nodelet src/ros/${PROJECT_NAME}_nodelet.cpp)
+  target_include_directories(${PROJECT_NAME}_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  target_compile_definitions(${PROJECT_NAME}_nodelet PRIVATE ${msg_constant_defs})
+  target_compile_options(${PROJECT_NAME}_nodelet PRIVATE -Wall -Wextra)
+  add_dependencies(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_generate_messages_cpp)
 
   # `rosrun gps2vsl gps2vsl`: the nodelet alone in its own process (exits 1 on a refused start).
-  middleway_add_nodelet_node(gps2vsl_node NODELET_TYPE gps2vsl/Gps2VslNodelet LIBRARY gps2vsl_nodelet
-    NODE_NAME gps2vsl)
-  set_target_properties(gps2vsl_node PROPERTIES OUTPUT_NAME gps2vsl)
+  middleway_add_nodelet_node(${PROJECT_NAME}_node NODELET_TYPE ${PROJECT_NAME}/Gps2VslNodelet LIBRARY ${PROJECT_NAME}_nodelet
+    NODE_NAME ${PROJECT_NAME})
+  set_target_properties(${PROJECT_NAME}_node PROPERTIES OUTPUT_NAME ${PROJECT_NAME})
 
   add_executable(gps_csv_to_bag src/tools/gps_csv_to_bag.cpp)
   target_include_directories(gps_csv_to_bag PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(gps_csv_to_bag gps2vsl_core ${catkin_LIBRARIES})
+  target_link_libraries(gps_csv_to_bag ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
-  install(TARGETS gps2vsl_nodelet
+  install(TARGETS ${PROJECT_NAME}_nodelet
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -81,57 +89,59 @@ endif()
 
 # ---- Install: the core library and headers (other packages link them), tools, the feed
 # server, launch files and the corridor data the node loads.
-install(TARGETS gps2vsl_core
+install(TARGETS ${PROJECT_NAME}_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(TARGETS gps2vsl_print_defaults RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-catkin_install_python(PROGRAMS scripts/vsl_feed_server DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS ${PROJECT_NAME}_print_defaults RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/vsl_feed_server scripts/derive_data.py scripts/derive_schedule.py
+  scripts/make_gps_track_bag.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY data launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-# ---- Tests (test/).
+# ---- Tests (test/). Fuzzers and benchmarks are for the source tree, never installed.
+#catkin_lint: ignore uninstalled_target[target~gps2vsl_(fuzz_.*|bench_core)]
 if(CATKIN_ENABLE_TESTING)
-  set(gps2vsl_test_defs GPS2VSL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  set(test_defs GPS2VSL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       GPS2VSL_FEED_SERVER="${CMAKE_CURRENT_SOURCE_DIR}/scripts/vsl_feed_server"
       GPS2VSL_TEST_TLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/tls")
   foreach(t corridor heading selector gps_input vsl_feed feed_client)
-    catkin_add_gtest(gps2vsl_test_${t} test/test_${t}.cpp)
-    target_link_libraries(gps2vsl_test_${t} gps2vsl_core gtest_main)
-    target_compile_definitions(gps2vsl_test_${t} PRIVATE ${gps2vsl_test_defs})
+    catkin_add_gtest(${PROJECT_NAME}_test_${t} test/test_${t}.cpp)
+    target_link_libraries(${PROJECT_NAME}_test_${t} ${PROJECT_NAME}_core gtest_main)
+    target_compile_definitions(${PROJECT_NAME}_test_${t} PRIVATE ${test_defs})
   endforeach()
   if(MW_SANITIZE)
     foreach(f feed_parse gps_csv)
-      add_executable(gps2vsl_fuzz_${f} test/fuzz_${f}.cpp)
-      target_compile_options(gps2vsl_fuzz_${f} PRIVATE -fsanitize=fuzzer)
-      target_link_options(gps2vsl_fuzz_${f} PRIVATE -fsanitize=fuzzer)
-      target_link_libraries(gps2vsl_fuzz_${f} gps2vsl_core)
-      add_test(NAME gps2vsl_fuzz_${f} COMMAND gps2vsl_fuzz_${f} -max_total_time=20 -rss_limit_mb=1024)
+      add_executable(${PROJECT_NAME}_fuzz_${f} test/fuzz_${f}.cpp)
+      target_compile_options(${PROJECT_NAME}_fuzz_${f} PRIVATE -fsanitize=fuzzer)
+      target_link_options(${PROJECT_NAME}_fuzz_${f} PRIVATE -fsanitize=fuzzer)
+      target_link_libraries(${PROJECT_NAME}_fuzz_${f} ${PROJECT_NAME}_core)
+      add_test(NAME ${PROJECT_NAME}_fuzz_${f} COMMAND ${PROJECT_NAME}_fuzz_${f} -max_total_time=20 -rss_limit_mb=1024)
     endforeach()
   else()
     find_package(rostest REQUIRED)
-    add_rostest(test/gps2vsl_replay.test)
-    add_rostest(test/gps2vsl_faults.test)
-    add_test(NAME gps2vsl_pytest_feed_server
+    add_rostest(test/${PROJECT_NAME}_replay.test)
+    add_rostest(test/${PROJECT_NAME}_faults.test)
+    add_test(NAME ${PROJECT_NAME}_pytest_feed_server
       COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_feed_server.py)
     # launch/gps2vsl_params.yaml against NodeConfig's defaults.
-    add_test(NAME gps2vsl_pytest_defaults
+    add_test(NAME ${PROJECT_NAME}_pytest_defaults
       COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_defaults.py)
-    set_tests_properties(gps2vsl_pytest_defaults PROPERTIES
-      ENVIRONMENT "GPS2VSL_PRINT_DEFAULTS=$<TARGET_FILE:gps2vsl_print_defaults>")
+    set_tests_properties(${PROJECT_NAME}_pytest_defaults PROPERTIES
+      ENVIRONMENT "GPS2VSL_PRINT_DEFAULTS=$<TARGET_FILE:${PROJECT_NAME}_print_defaults>")
     # The standalone node refuses every bad parameter value (own rosmaster on a free port).
-    add_test(NAME gps2vsl_pytest_params
+    add_test(NAME ${PROJECT_NAME}_pytest_params
       COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_params.py)
-    set_tests_properties(gps2vsl_pytest_params PROPERTIES
-      ENVIRONMENT "GPS2VSL_NODE=$<TARGET_FILE:gps2vsl_node>")
+    set_tests_properties(${PROJECT_NAME}_pytest_params PROPERTIES
+      ENVIRONMENT "GPS2VSL_NODE=$<TARGET_FILE:${PROJECT_NAME}_node>")
   endif()
 endif()
 
 # ---- Benchmarks (bench/): built, never run by ctest.
 find_package(benchmark QUIET)
 if(benchmark_FOUND AND NOT MW_SANITIZE)
-  add_executable(gps2vsl_bench_core bench/bench_core.cpp)
-  target_link_libraries(gps2vsl_bench_core gps2vsl_core benchmark::benchmark)
-  target_compile_definitions(gps2vsl_bench_core PRIVATE GPS2VSL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  set_target_properties(gps2vsl_bench_core PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/gps2vsl)
+  add_executable(${PROJECT_NAME}_bench_core bench/bench_core.cpp)
+  target_link_libraries(${PROJECT_NAME}_bench_core ${PROJECT_NAME}_core benchmark::benchmark)
+  target_compile_definitions(${PROJECT_NAME}_bench_core PRIVATE GPS2VSL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  set_target_properties(${PROJECT_NAME}_bench_core PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
 endif()
