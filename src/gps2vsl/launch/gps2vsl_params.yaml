@@ -1,4 +1,5 @@
-# gps2vsl defaults (README.md describes each). Feed URL, layout and TLS come from the launch args.
+# gps2vsl parameters for editing (README.md gives each range). The defaults are gps2vsl::NodeConfig's:
+# gps2vsl_pytest_defaults fails when a value here differs. Feed URL, layout and TLS come from the launch args.
 feed_id_field: 2          # deployed layout: 0-based field of the gantry id
 feed_mph_field: 9         # deployed layout: 0-based field of the posted mph
 fetch_period_s: 5.0       # plus a fetch on every gantry change

@@ -10,6 +10,7 @@ import urllib.request
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray
 from gps2vsl.msg import VslState
 
 GANTRY = 55  # westbound, MM 61.25: held while the car stands at MM 61.15
@@ -26,7 +27,9 @@ class Faults(unittest.TestCase):
         self.last = None
         self.arrivals = []  # wall time of each /vsl/state
         self.server = None
+        self.feed_diag = {}  # the latest "VSL feed" diagnostics, key -> value
         rospy.Subscriber("/vsl/state", VslState, self.on_state, queue_size=100)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diag, queue_size=10)
 
     def tearDown(self):
         self.stop_server()
@@ -35,6 +38,34 @@ class Faults(unittest.TestCase):
         with self.lock:
             self.last = m
             self.arrivals.append(time.monotonic())
+
+    def on_diag(self, m):
+        for st in m.status:
+            if st.name.endswith("VSL feed"):
+                with self.lock:
+                    self.feed_diag = {kv.key: kv.value for kv in st.values}
+
+    def check_conflict(self):
+        # Two different valid limits for every gantry: the limit is invalid at the next fetch,
+        # not after the staleness limit (issue 11), says why, and shows on diagnostics.
+        self.fault("conflict")
+        prefix = f"feed error: gantry {GANTRY} conflicting rows: "
+        limit = self.period_s + self.timeout_s + 1.0
+        took, m = self.wait_for(lambda m: not m.valid, limit, "conflict")
+        rospy.loginfo("conflict: invalid after %.2f s: %s", took, m.invalid_reason)
+        self.assertLessEqual(took, limit, "conflict")
+        self.assertTrue(m.invalid_reason.startswith(prefix), m.invalid_reason)
+        a, b = (int(v) for v in m.invalid_reason[len(prefix):].split(", "))
+        self.assertNotEqual(a, b)
+        self.assertTrue(all(30 <= v <= 70 and v % 5 == 0 for v in (a, b)), m.invalid_reason)
+        self.assertEqual(m.gantry_id, GANTRY)
+        self.wait_for(lambda m: f"{GANTRY}: {a}, {b}" in self.feed_diag.get("gantries with conflicting rows", ""),
+                      2.0, "conflict on diagnostics")
+        self.assertGreater(int(self.feed_diag["rows conflicting"]), 0)
+        self.fault("none")
+        took, m = self.wait_for(self.valid, limit, "conflict recovery")
+        rospy.loginfo("conflict: valid again after %.2f s", took)
+        self.assertLessEqual(took, limit, "conflict recovery")
 
     def start_server(self):
         self.server = subprocess.Popen(
@@ -104,6 +135,7 @@ class Faults(unittest.TestCase):
                          f"feed stale: gantry {GANTRY} limit 99 mph out of range [30, 70] step 5")
         self.check_fault("hung connection", lambda: self.fault("hang"), lambda: self.fault("none"),
                          "feed stale: timeout")
+        self.check_conflict()
 
         # On time throughout: 10 Hz, no gap while fetches failed or hung.
         with self.lock:

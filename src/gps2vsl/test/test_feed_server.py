@@ -57,6 +57,10 @@ def test_project_layout(schedule):
     try:
         body = json.loads(get(base + "/")[1])
         assert body == {"41": {"mph": 55, "posted_at": 0.0}, "42": {"mph": 60, "posted_at": 0.0}}
+        get(base + "/control?fault=conflict")
+        # Each gantry as a repeated key with two different limits (a dict would keep one).
+        pairs = json.loads(get(base + "/")[1], object_pairs_hook=list)
+        assert [(k, v[0][1]) for k, v in pairs] == [("41", 55), ("41", 50), ("42", 60), ("42", 55)]
     finally:
         proc.kill()
         proc.wait()
@@ -75,6 +79,13 @@ def test_faults_on_request(deployed):
         json.loads(get(deployed + "/vsl")[1].decode(errors="replace"))
     fault("out_of_range")
     assert {r[9] for r in json.loads(get(deployed + "/vsl")[1])} == {99}
+    fault("conflict")
+    rows = json.loads(get(deployed + "/vsl")[1])
+    by_gantry = {}
+    for r in rows:
+        by_gantry.setdefault(r[2], []).append(r[9])
+    assert by_gantry and all(len(v) == 2 and v[0] != v[1] for v in by_gantry.values())
+    assert all(30 <= m <= 70 and m % 5 == 0 for v in by_gantry.values() for m in v)
     fault("delay&seconds=0.5")
     t0 = time.monotonic()
     get(deployed + "/vsl")
