@@ -10,7 +10,7 @@ std::atomic<bool> g_start_failed{false};
 template <class U>
 bool getUnsigned(ParamReader& reader, const std::string& name, U& value,
                  std::vector<std::string>& errors, const ros::NodeHandle& pnh) {
-  int read = 0;  // through get(int&): a non-integer is refused there
+  int read = 0;
   if (!reader.get(name, read)) return false;
   if (read < 0) {
     errors.push_back("parameter '" + pnh.resolveName(name) + "' = " + std::to_string(read) +
@@ -27,7 +27,7 @@ bool ParamReader::get(const std::string& name, int& value) {
   if (!pnh_.hasParam(name)) return false;
   XmlRpc::XmlRpcValue raw;
   if (!pnh_.getParam(name, raw) || raw.getType() != XmlRpc::XmlRpcValue::TypeInt) {
-    errors_.push_back("parameter '" + pnh_.resolveName(name) + "' has the wrong type (a whole number is required)");
+    errors_.push_back("parameter '" + pnh_.resolveName(name) + "' has the wrong type");
     return false;
   }
   value = static_cast<int>(raw);

@@ -51,9 +51,9 @@ def test_bad_gain_refused(master, value):
     assert "parameter 'gain' = " in r.stderr + r.stdout
 
 
-@pytest.mark.parametrize("value", ["two", "1.5", "true"])
+@pytest.mark.parametrize("value", ["two", "1.5", "2.5", "4.0", ".nan", "true"])
 def test_wrong_type_refused(master, value):
-    # roscpp alone would round 1.5 into the int 2
+    # roscpp's getParam(int&) rounds a double (2.5 -> 3) and makes NaN INT_MIN: refused instead
     r = run(master, count=value)
     assert r.returncode == 1
     assert "/probe/count' has the wrong type" in r.stderr + r.stdout

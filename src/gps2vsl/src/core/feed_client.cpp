@@ -1,4 +1,4 @@
-#include "gps2vsl/feed_client.hpp"
+#include "gps2vsl/core/feed_client.hpp"
 
 #include <curl/curl.h>
 
@@ -60,6 +60,13 @@ FetchResult FeedClient::fetch_once(const FeedClientConfig& cfg, const std::atomi
   CURL* curl = curl_easy_init();
   if (curl == nullptr) {
     r.error = "curl_easy_init failed";
+    return r;
+  }
+  // libcurl reads 0 ms as "no timeout": never hand it one (NodeConfig::validate refuses them too).
+  if (!(cfg.connect_timeout_s >= 0.001 && cfg.connect_timeout_s <= 3600.0 && cfg.total_timeout_s >= 0.001 &&
+        cfg.total_timeout_s <= 3600.0)) {
+    curl_easy_cleanup(curl);
+    r.error = "timeouts must be finite and in [0.001, 3600] s";
     return r;
   }
   Transfer t{{}, cfg.max_body_bytes, false, abort_flag};
