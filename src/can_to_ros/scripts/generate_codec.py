@@ -62,6 +62,14 @@ def num(x):
     return r
 
 
+def fnv1a64(path):
+    h = 0xCBF29CE484222325
+    with open(path, "rb") as f:
+        for b in f.read():
+            h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
 class Sig:
     def __init__(self, s, index):
         self.s = s
@@ -354,6 +362,8 @@ def main():
          '#include "can_to_ros/codec_runtime.h"', "",
          f"namespace can_to_ros {{\nnamespace {ns} {{", "",
          "using codec::DecodeStatus;", f"constexpr const char* kDbcFile = {cstr(base)};",
+         "// FNV-1a (64-bit) of the DBC file's bytes: tells a file of the same name from this one.",
+         f"constexpr uint64_t kDbcFileFnv1a64 = UINT64_C(0x{fnv1a64(a.dbc):016X});",
          f"constexpr int kMessageCount = {len(msgs)};", ""]
     for m in msgs:
         H.append(gen_struct(m))

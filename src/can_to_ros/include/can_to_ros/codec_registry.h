@@ -16,14 +16,22 @@ struct CompiledDbc {
   const codec::MessageInfo* (*find)(uint32_t id, bool extended);
   const codec::MessageInfo* messages;
   int message_count;
+  uint64_t file_fnv1a64;  // FNV-1a of the DBC file the codec was generated from
 };
+
+// FNV-1a (64-bit), the generator's hash of a DBC file's bytes.
+inline uint64_t fnv1a64(const std::string& bytes) {
+  uint64_t h = 0xCBF29CE484222325ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 0x100000001B3ull;
+  return h;
+}
 
 // Every DBC compiled in, the project's (can_to_ros::dbc, from CAN_TO_ROS_DBC) first.
 const std::vector<CompiledDbc>& compiledDbcs();
 // By file name or path (only the file name is compared); nullptr when not compiled in.
 const CompiledDbc* findCompiledDbc(const std::string& name_or_path);
 
-// One frame as a JSON object: t, bus, id, name (null if unknown), signals (name -> physical
+// One frame as a JSON object (FrameJsonWriter in frame_json.h, which can_decode uses): t, bus, id, extended, name (null if unknown), signals (name -> physical
 // value; {} unless the frame decoded), checksum_ok (null when the message has no checksum or the
 // id is unknown), plus "error" ("bad_length", "bad_checksum", "unknown_id") when it did not decode.
 // Returns the decode status.

@@ -7,9 +7,9 @@ namespace can_to_ros {
 
 const std::vector<CompiledDbc>& compiledDbcs() {
   static const std::vector<CompiledDbc> dbcs = {
-      {dbc::kDbcFile, "dbc", &dbc::findMessage, dbc::messages(), dbc::kMessageCount},
+      {dbc::kDbcFile, "dbc", &dbc::findMessage, dbc::messages(), dbc::kMessageCount, dbc::kDbcFileFnv1a64},
       {dbc_strym_scales::kDbcFile, "dbc_strym_scales", &dbc_strym_scales::findMessage,
-       dbc_strym_scales::messages(), dbc_strym_scales::kMessageCount},
+       dbc_strym_scales::messages(), dbc_strym_scales::kMessageCount, dbc_strym_scales::kDbcFileFnv1a64},
   };
   return dbcs;
 }

@@ -1,11 +1,14 @@
-// can_decode's JSON line per frame, with nlohmann-json for correct escaping and numbers.
+#include "can_to_ros/frame_json.h"
+
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
-#include <vector>
-
-#include <nlohmann/json.hpp>
-
-#include "can_to_ros/codec_registry.h"
+#include <cstdio>
+#include <cstring>
+#include <memory>
 
 namespace can_to_ros {
 namespace {
@@ -21,47 +24,239 @@ int decimalsOf(double scale, double offset) {
   return -1;
 }
 
+// A JSON string literal, escaped as nlohmann::json escapes (short forms, \u00XX for the rest).
+std::string jsonString(const char* s) {
+  std::string out = "\"";
+  for (const char* c = s; *c; ++c) {
+    const unsigned char u = static_cast<unsigned char>(*c);
+    switch (u) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\b': out += "\\b"; break;
+      case '\f': out += "\\f"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': out += "\\r"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (u < 0x20) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\u%04x", u);
+          out += b;
+        } else {
+          out += *c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+template <size_t N>
+inline char* put(char* p, const char (&lit)[N]) {
+  std::memcpy(p, lit, N - 1);
+  return p + N - 1;
+}
+inline char* put(char* p, const std::string& s) {
+  std::memcpy(p, s.data(), s.size());
+  return p + s.size();
+}
+template <class Int>
+inline char* putInt(char* p, Int v) {
+  return std::to_chars(p, p + 24, v).ptr;
+}
+
+constexpr size_t kNumberBytes = 32;  // the longest number writeJsonDouble / to_chars writes is 25
+
 }  // namespace
 
-codec::DecodeStatus frameToJson(const CompiledDbc& dbc, const Frame& frame, std::string* json) {
-  nlohmann::ordered_json j;
-  j["t"] = frame.stamp_s;
-  j["bus"] = frame.bus;
-  j["id"] = frame.id;
-  const codec::MessageInfo* info = frame.is_error ? nullptr : dbc.find(frame.id, frame.is_extended);
-  j["name"] = info ? nlohmann::ordered_json(info->name) : nlohmann::ordered_json(nullptr);
-  j["signals"] = nlohmann::ordered_json::object();
+BlockWriter::BlockWriter(int fd, size_t block_bytes) : fd_(fd), buf_(block_bytes), cap_(block_bytes) {}
+
+BlockWriter::~BlockWriter() { flush(); }
+
+bool BlockWriter::flush() {
+  size_t off = 0;
+  while (off < len_ && error_.empty()) {
+    const ssize_t n = ::write(fd_, buf_.data() + off, len_ - off);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      error_ = std::strerror(n < 0 ? errno : EIO);
+      break;
+    }
+    off += static_cast<size_t>(n);
+  }
+  len_ = 0;
+  return error_.empty();
+}
+
+char* writeJsonDouble(char* p, double v) {
+  if (!std::isfinite(v)) return put(p, "null");
+  if (std::signbit(v)) {
+    *p++ = '-';
+    v = -v;
+  }
+  if (v == 0) return put(p, "0.0");
+  // Shortest round-trip digits in scientific form: d[.ddd]e±XX.
+  char sci[32];
+  char* const end = std::to_chars(sci, sci + sizeof sci, v, std::chars_format::scientific).ptr;
+  char digits[20];
+  int k = 0;
+  const char* c = sci;
+  for (; c < end && *c != 'e'; ++c)
+    if (*c != '.') digits[k++] = *c;
+  int x = 0;
+  std::from_chars(c + 1 + (c[1] == '+'), end, x);
+  // nlohmann's layout (format_buffer with min_exp -4, max_exp 15): n is the position of the
+  // decimal point relative to the first digit.
+  const int n = x + 1;
+  if (k <= n && n <= 15) {  // digits000.0
+    std::memcpy(p, digits, k);
+    std::memset(p + k, '0', n - k);
+    p += n;
+    return put(p, ".0");
+  }
+  if (0 < n && n <= 15) {  // dig.its
+    std::memcpy(p, digits, n);
+    p[n] = '.';
+    std::memcpy(p + n + 1, digits + n, k - n);
+    return p + k + 1;
+  }
+  if (-4 < n && n <= 0) {  // 0.000digits
+    *p++ = '0';
+    *p++ = '.';
+    std::memset(p, '0', -n);
+    p += -n;
+    std::memcpy(p, digits, k);
+    return p + k;
+  }
+  *p++ = digits[0];  // d.igitse+XX (at least two exponent digits, as printf's %g)
+  if (k > 1) {
+    *p++ = '.';
+    std::memcpy(p, digits + 1, k - 1);
+    p += k - 1;
+  }
+  *p++ = 'e';
+  int e = n - 1;
+  *p++ = e < 0 ? '-' : '+';
+  if (e < 0) e = -e;
+  if (e < 10) *p++ = '0';
+  return putInt(p, e);
+}
+
+FrameJsonWriter::FrameJsonWriter(const CompiledDbc& dbc) : dbc_(dbc) {
+  size_t most = 0;
+  for (int m = 0; m < dbc.message_count; ++m) {
+    const codec::MessageInfo& info = dbc.messages[m];
+    MessageFormat f;
+    f.head = "\"name\":" + jsonString(info.name) + ",\"signals\":{";
+    f.bound = f.head.size();
+    for (uint16_t i = 0; i < info.n_signals; ++i) {
+      const codec::SignalInfo& s = info.signals[i];
+      SignalFormat sf;
+      sf.key = jsonString(s.name) + ":";
+      sf.factor = 1;
+      if (s.is_integer && !s.is_float) {
+        sf.kind = (!s.is_signed && s.length == 64 && s.offset >= 0) ? Kind::kUnsigned : Kind::kSigned;
+      } else {
+        const int d = decimalsOf(s.scale, s.offset);
+        sf.kind = d >= 0 ? Kind::kRounded : Kind::kDouble;
+        if (d >= 0) sf.factor = std::pow(10.0, d);
+      }
+      f.bound += sf.key.size() + kNumberBytes + 1;
+      f.signals.push_back(std::move(sf));
+    }
+    most = std::max<size_t>(most, info.n_signals);
+    formats_.push_back(std::move(f));
+  }
+  values_.resize(std::max<size_t>(most, 1));
+  standard_.assign(0x800, -1);
+  for (int m = 0; m < dbc.message_count; ++m)
+    if (!dbc.messages[m].is_extended && dbc.messages[m].id < 0x800) standard_[dbc.messages[m].id] = static_cast<int16_t>(m);
+}
+
+const codec::MessageInfo* FrameJsonWriter::find(const Frame& frame) const {
+  if (frame.is_error) return nullptr;
+  if (!frame.is_extended) {
+    if (frame.id >= 0x800) return nullptr;
+    const int16_t m = standard_[frame.id];
+    return m < 0 ? nullptr : &dbc_.messages[m];
+  }
+  return dbc_.find(frame.id, true);
+}
+
+size_t FrameJsonWriter::bound(const Frame& frame) const {
+  constexpr size_t kFixed = 200;  // t, bus, id, extended, checksum_ok, error and punctuation
+  const codec::MessageInfo* info = find(frame);
+  return kFixed + (info ? formats_[info - dbc_.messages].bound : 0);
+}
+
+char* FrameJsonWriter::write(const Frame& frame, char* p, codec::DecodeStatus* status) const {
+  p = put(p, "{\"t\":");
+  p = writeJsonDouble(p, frame.stamp_s);
+  p = put(p, ",\"bus\":");
+  p = putInt(p, static_cast<unsigned>(frame.bus));
+  p = put(p, ",\"id\":");
+  p = putInt(p, frame.id);
+  p = frame.is_extended ? put(p, ",\"extended\":true,") : put(p, ",\"extended\":false,");
+  const codec::MessageInfo* info = find(frame);
   codec::DecodeStatus st = codec::DecodeStatus::kUnknownId;
-  if (info) {
-    std::vector<codec::SignalValue> values(info->n_signals);
-    const uint16_t n = info->n_signals;
-    st = info->decode(frame.data.data(), frame.dlc, values.data());
+  if (!info) {
+    p = put(p, "\"name\":null,\"signals\":{");
+  } else {
+    const MessageFormat& mf = formats_[info - dbc_.messages];
+    p = put(p, mf.head);
+    st = info->decode(frame.data.data(), frame.dlc, values_.data());
     if (st == codec::DecodeStatus::kOk) {
-      for (uint16_t i = 0; i < n; ++i) {
-        if (!values[i].present) continue;
-        const codec::SignalInfo& s = info->signals[i];
-        auto& out = j["signals"][s.name];
-        if (s.is_integer && !s.is_float) {
-          if (!s.is_signed && s.length == 64 && s.offset >= 0) out = static_cast<uint64_t>(values[i].ivalue);
-          else out = values[i].ivalue;
-        } else {
-          const int d = decimalsOf(s.scale, s.offset);
-          if (d >= 0) {
-            const double p = std::pow(10.0, d);
-            out = std::round(values[i].value * p) / p;
-          } else {
-            out = values[i].value;
-          }
+      bool first = true;
+      for (uint16_t i = 0; i < info->n_signals; ++i) {
+        const codec::SignalValue& v = values_[i];
+        if (!v.present) continue;
+        const SignalFormat& sf = mf.signals[i];
+        if (!first) *p++ = ',';
+        first = false;
+        p = put(p, sf.key);
+        switch (sf.kind) {
+          case Kind::kUnsigned: p = putInt(p, static_cast<uint64_t>(v.ivalue)); break;
+          case Kind::kSigned: p = putInt(p, v.ivalue); break;
+          case Kind::kRounded: p = writeJsonDouble(p, std::round(v.value * sf.factor) / sf.factor); break;
+          case Kind::kDouble: p = writeJsonDouble(p, v.value); break;
         }
       }
     }
   }
-  if (!info || !info->has_checksum) j["checksum_ok"] = nullptr;
-  else j["checksum_ok"] = frame.dlc == info->length &&
-                          frame.data[info->length - 1] == codec::toyotaChecksum(frame.id, frame.data.data(), frame.dlc);
-  if (frame.is_error) j["error"] = "error_frame";
-  else if (st != codec::DecodeStatus::kOk) j["error"] = codec::toString(st);
-  *json = j.dump();
+  p = put(p, "},\"checksum_ok\":");
+  if (!info || !info->has_checksum) {
+    p = put(p, "null");
+  } else {
+    const bool ok = frame.dlc == info->length &&
+                    frame.data[info->length - 1] == codec::toyotaChecksum(frame.id, frame.data.data(), frame.dlc);
+    p = ok ? put(p, "true") : put(p, "false");
+  }
+  if (frame.is_error) {
+    p = put(p, ",\"error\":\"error_frame\"");
+  } else if (st != codec::DecodeStatus::kOk) {
+    p = put(p, ",\"error\":\"");
+    const char* name = codec::toString(st);
+    const size_t n = std::strlen(name);
+    std::memcpy(p, name, n);
+    p += n;
+    *p++ = '"';
+  }
+  *p++ = '}';
+  *status = st;
+  return p;
+}
+
+codec::DecodeStatus frameToJson(const CompiledDbc& dbc, const Frame& frame, std::string* json) {
+  // One writer per DBC and thread, built on first use.
+  thread_local const CompiledDbc* cached_dbc = nullptr;
+  thread_local std::unique_ptr<FrameJsonWriter> writer;
+  if (cached_dbc != &dbc) {
+    writer = std::make_unique<FrameJsonWriter>(dbc);
+    cached_dbc = &dbc;
+  }
+  json->resize(writer->bound(frame));
+  codec::DecodeStatus st;
+  char* end = writer->write(frame, json->data(), &st);
+  json->resize(static_cast<size_t>(end - json->data()));
   return st;
 }
 
