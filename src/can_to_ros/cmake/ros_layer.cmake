@@ -26,6 +26,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/topic_source.test)
   add_test(NAME can_to_ros_tools_test
            COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/test/test_tools.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/test/test_tools_properties.py
                    -p no:cacheprovider)
   set_tests_properties(can_to_ros_tools_test PROPERTIES ENVIRONMENT
     "CAN_DECODE=$<TARGET_FILE:can_decode>;CAN_TO_BAG=$<TARGET_FILE:can_to_bag>;CAN_TO_ROS_DIR=${CMAKE_CURRENT_SOURCE_DIR};PYTHONPATH=${CATKIN_DEVEL_PREFIX}/lib/python3/dist-packages:/usr/lib/python3/dist-packages")

@@ -1,18 +1,45 @@
-// libFuzzer: arbitrary text through the candump log source (line parser and reader).
+// libFuzzer: arbitrary text through the candump log source (line parser and block reader). The
+// reader must give the same frames and counts whatever its block size: the input is read once in
+// one large block and once in blocks of 1-16 bytes (with a 64-byte line limit both times), the
+// first input byte choosing the small size.
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "can_to_ros/log_sources.h"
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string text(reinterpret_cast<const char*>(data), size);
+namespace {
+std::vector<can_to_ros::Frame> readAll(const std::string& text, size_t block, can_to_ros::LogCounters* c) {
   std::istringstream in(text);
-  can_to_ros::LogFrameSource src(in, can_to_ros::LogFormat::kCandump, "fuzz");
+  can_to_ros::LogFrameSource src(in, can_to_ros::LogFormat::kCandump, "fuzz", block, 64);
+  std::vector<can_to_ros::Frame> frames;
   can_to_ros::Frame f;
   while (src.read(&f, 0) == can_to_ros::ReadStatus::kFrame) {
-    if (f.dlc > f.data.size()) __builtin_trap();
+    if (f.dlc > f.data.size() || !can_to_ros::isCanLength(f.dlc)) __builtin_trap();
+    if (!(f.stamp_s >= 0)) __builtin_trap();
+    frames.push_back(f);
   }
+  *c = src.counters();
+  return frames;
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size == 0) return 0;
+  const size_t small = 1 + data[0] % 16;
+  const std::string text(reinterpret_cast<const char*>(data + 1), size - 1);
+  can_to_ros::LogCounters a, b;
+  const auto fa = readAll(text, 1 << 16, &a);
+  const auto fb = readAll(text, small, &b);
+  if (fa.size() != fb.size() || a.lines != b.lines || a.bad_lines != b.bad_lines || a.skipped != b.skipped ||
+      a.first_bad_line != b.first_bad_line || a.first_bad_reason != b.first_bad_reason)
+    __builtin_trap();
+  for (size_t i = 0; i < fa.size(); ++i)
+    if (fa[i].id != fb[i].id || fa[i].dlc != fb[i].dlc || fa[i].stamp_s != fb[i].stamp_s ||
+        std::memcmp(fa[i].data.data(), fb[i].data.data(), fa[i].dlc) != 0)
+      __builtin_trap();
   return 0;
 }

@@ -1,11 +1,14 @@
-// libFuzzer: any id / length / payload through the typed dispatch, the generic decoder and the
-// assembler of the project codec; must never crash, read out of bounds or invoke UB.
+// libFuzzer: any id / length / payload through the typed dispatch, the generic decoder, the
+// assembler and can_decode's JSON writer of the project codec; must never crash, read out of
+// bounds, invoke UB or write more JSON than FrameJsonWriter::bound() promised.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <vector>
 
+#include "can_to_ros/codec_registry.h"
 #include "can_to_ros/dbc/codec.h"
+#include "can_to_ros/frame_json.h"
 #include "can_to_ros/vehicle_state_assembler.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -26,6 +29,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   f.stamp_s = 1.0;
   if (f.dlc > 8) f.dlc = 8 + static_cast<uint8_t>(n % 8);
   assembler.onFrame(f);
+  // JSON of the frame with any stamp (nan, inf, subnormal, huge) and the error flag from the payload
+  static const can_to_ros::FrameJsonWriter json(can_to_ros::compiledDbcs().front());
+  can_to_ros::Frame j = f;
+  if (n >= 8) std::memcpy(&j.stamp_s, data, sizeof j.stamp_s);
+  j.is_error = n >= 9 && (data[8] & 1);
+  std::vector<char> buf(json.bound(j) + 1, '\0');
+  buf.back() = '\x7f';  // a canary one past the bound
+  can_to_ros::codec::DecodeStatus st;
+  const char* end = json.write(j, buf.data(), &st);
+  if (end > buf.data() + buf.size() - 1 || buf.back() != '\x7f') __builtin_trap();
+  if (buf[0] != '{' || end[-1] != '}') __builtin_trap();
   if (const auto* m = can_to_ros::dbc::findMessage(f.id, f.is_extended)) {
     std::vector<can_to_ros::codec::SignalValue> v(m->n_signals);
     if (m->decode(f.data.data(), f.dlc, v.data()) == can_to_ros::codec::DecodeStatus::kOk) {

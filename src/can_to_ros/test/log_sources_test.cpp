@@ -1,7 +1,9 @@
 // The candump and CSV parsers, every bad-input case of the issue, and the log source's counting.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <sstream>
+#include <vector>
 
 #include "can_to_ros/log_sources.h"
 #include "can_to_ros/queue_source.h"
@@ -63,6 +65,77 @@ TEST(CandumpLine, BadLines) {
   EXPECT_EQ(parseCandumpLine("(1.0) can0 FFF#00", &f, &why), LineParse::kBad);  // > 0x7FF
   EXPECT_EQ(parseCandumpLine("(1.0) can0 0B4#00 junk", &f, &why), LineParse::kBad);
   EXPECT_EQ(parseCandumpLine("1.0 can0 0B4#00", &f, &why), LineParse::kBad);
+}
+
+TEST(CandumpLine, TimesAreAPlainDecimal) {
+  Frame f;
+  std::string why;
+  // strtod reads hex and a sign; a log time is neither
+  EXPECT_EQ(parseCandumpLine("(0x10) can0 0B4#00", &f, &why), LineParse::kBad);
+  EXPECT_EQ(parseCandumpLine("(+5.0) can0 0B4#00", &f, &why), LineParse::kBad);
+  EXPECT_EQ(parseCandumpLine("(inf) can0 0B4#00", &f, &why), LineParse::kBad);
+  EXPECT_EQ(parseCandumpLine("(1e) can0 0B4#00", &f, &why), LineParse::kBad);
+  // exponent notation that kept the microseconds is a time; rounded to 10,000 s it is not
+  ASSERT_EQ(parseCandumpLine("(1.580770000123456E+09) can0 0B4#00", &f, &why), LineParse::kFrame);
+  EXPECT_EQ(f.stamp_s, 1580770000.123456);
+  EXPECT_EQ(parseCandumpLine("(1.58077E+09) can0 0B4#00", &f, &why), LineParse::kBad);
+  EXPECT_NE(why.find("exponent"), std::string::npos);
+  // the fast path gives the correctly rounded double (the one strtod gives)
+  // 1030437866.959191865: 19 digits, past 2^53, where mantissa / 10^9 would round twice
+  for (const char* t : {"1700000002.017012", "0.1", "1602701234.123456", "4294967295.999999", "123456789012.5",
+                        "1030437866.959191865"}) {
+    const std::string line = std::string("(") + t + ") can0 0B4#00";
+    const LineParse r = parseCandumpLine(line, &f, &why);
+    if (std::strtod(t, nullptr) > 1e11) {
+      EXPECT_EQ(r, LineParse::kBad) << t;  // past the year 5000
+    } else {
+      ASSERT_EQ(r, LineParse::kFrame) << t;
+      EXPECT_EQ(f.stamp_s, std::strtod(t, nullptr)) << t;
+    }
+  }
+  int exp10 = 0;
+  ASSERT_EQ(parseCandumpLine("(12.25) can0 0B4#00", &f, &why, &exp10), LineParse::kFrame);
+  EXPECT_EQ(exp10, -2);
+  ASSERT_EQ(parseCandumpLine("(1580770000) can0 0B4#00", &f, &why, &exp10), LineParse::kFrame);
+  EXPECT_EQ(exp10, 0);
+}
+
+TEST(CandumpLine, IdsFlagsAndLengths) {
+  Frame f;
+  std::string why;
+  ASSERT_EQ(parseCandumpLine("(1.0) can0 000000B4#00", &f, &why), LineParse::kFrame);
+  EXPECT_TRUE(f.is_extended);  // not the standard 0B4
+  EXPECT_EQ(f.id, 0xB4u);
+  ASSERT_EQ(parseCandumpLine("(1.0) can0 0B4#00", &f, &why), LineParse::kFrame);
+  EXPECT_FALSE(f.is_extended);
+  // EFF / RTR flag bits never appear in a candump id
+  EXPECT_EQ(parseCandumpLine("(1.0) can0 800000B4#00", &f, &why), LineParse::kBad);
+  EXPECT_NE(why.find("flag bits"), std::string::npos);
+  EXPECT_EQ(parseCandumpLine("(1.0) can0 400000B4#00", &f, &why), LineParse::kBad);
+  // classic CAN: at most 8 bytes; CAN FD: only the lengths a DLC codes
+  EXPECT_EQ(parseCandumpLine("(1.0) can0 0B4#" + std::string(18, '0'), &f, &why), LineParse::kBad);
+  EXPECT_EQ(parseCandumpLine("(1.0) can0 0B4##0" + std::string(22, '0'), &f, &why), LineParse::kBad);  // 11
+  for (int n : {0, 1, 8, 12, 16, 20, 24, 32, 48, 64}) {
+    ASSERT_EQ(parseCandumpLine("(1.0) can0 0B4##0" + std::string(2 * n, '0'), &f, &why), LineParse::kFrame) << n;
+    EXPECT_EQ(f.dlc, n);
+  }
+  for (int n : {9, 10, 11, 13, 15, 17, 31, 33, 47, 49, 63})
+    EXPECT_EQ(parseCandumpLine("(1.0) can0 0B4##0" + std::string(2 * n, '0'), &f, &why), LineParse::kBad) << n;
+  EXPECT_EQ(parseCandumpLine("(1.0) can0 0B4#R9", &f, &why), LineParse::kBad);
+  EXPECT_EQ(parseCandumpLine("(1.0) can0 0B4#R8", &f, &why), LineParse::kFrame);
+  EXPECT_FALSE(isCanLength(11));
+  EXPECT_TRUE(isCanLength(48));
+}
+
+TEST(CsvLine, LengthsAndTimes) {
+  Frame f;
+  std::string why;
+  EXPECT_EQ(parseCsvLine("1.0,0,180," + std::string(22, '0') + ",11", &f, &why), LineParse::kBad);
+  EXPECT_NE(why.find("MessageLength"), std::string::npos);
+  EXPECT_EQ(parseCsvLine("1.0,0,180," + std::string(24, '0') + ",12", &f, &why), LineParse::kFrame);
+  EXPECT_EQ(parseCsvLine("1.58077E+09,0,180,00,1", &f, &why), LineParse::kBad);
+  EXPECT_NE(why.find("exponent"), std::string::npos);
+  EXPECT_EQ(parseCsvLine("0x10,0,180,00,1", &f, &why), LineParse::kBad);
 }
 
 TEST(CsvLine, GoodRowAndHeader) {
@@ -142,8 +215,55 @@ TEST(LogFrameSource, CountsBadLinesAndKeepsReading) {
   EXPECT_EQ(src.counters().first_bad_reason, "empty line");
 }
 
-TEST(LogFrameSource, MissingFileThrows) {
+TEST(LogFrameSource, MissingFileOrDirectoryThrows) {
   EXPECT_THROW(LogFrameSource("/nonexistent/drive.candump", LogFormat::kCandump), std::runtime_error);
+  try {
+    LogFrameSource src("/tmp", LogFormat::kCandump);
+    FAIL() << "a directory was opened as a log";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("directory"), std::string::npos);
+  }
+}
+
+// Every block size reads the same frames and counts: lines split across blocks, a last line
+// without a newline, CR-LF, and a line too long to be a log line (one bad line, the rest read).
+TEST(LogFrameSource, BlockBoundariesAndOverlongLines) {
+  const std::string text = "(1.000000) can0 0B4#00000000000001BD\r\n" + std::string(300, 'x') +
+                           "\n(1.001000) can1 180#074000FCE0F9C1A9\n\n# comment\n(1.002000) can0 18DAF110#0201";
+  for (size_t block : {size_t{1}, size_t{2}, size_t{7}, size_t{64}, size_t{1} << 20}) {
+    std::istringstream in(text);
+    LogFrameSource src(in, LogFormat::kCandump, "test", block, 128);
+    Frame f;
+    std::vector<uint32_t> ids;
+    while (src.read(&f, 0) == ReadStatus::kFrame) ids.push_back(f.id);
+    EXPECT_EQ(ids, (std::vector<uint32_t>{0xB4, 0x180, 0x18DAF110})) << block;
+    EXPECT_EQ(src.counters().lines, 6u) << block;
+    EXPECT_EQ(src.counters().bad_lines, 2u) << block;  // the long line and the empty one
+    EXPECT_EQ(src.counters().first_bad_line, 2u) << block;
+    EXPECT_NE(src.counters().first_bad_reason.find("too long"), std::string::npos) << block;
+  }
+}
+
+TEST(LogFrameSource, StampRangeAndCoarseStamps) {
+  std::istringstream in("(0) can0 0B4#00\n(5) can0 0B4#00\n(5) can0 0B4#00\n(6) can0 0B4#00\n(4294967296) can0 0B4#00\n");
+  LogFrameSource src(in, LogFormat::kCandump, "test");
+  src.setStampRange(1e-9, 4294967295.999999, "outside a bag");
+  Frame f;
+  int n = 0;
+  while (src.read(&f, 0) == ReadStatus::kFrame) ++n;
+  EXPECT_EQ(n, 3);
+  EXPECT_EQ(src.counters().bad_lines, 2u);
+  EXPECT_EQ(src.counters().first_bad_line, 1u);
+  EXPECT_EQ(src.counters().first_bad_reason, "outside a bag");
+  EXPECT_EQ(src.counters().finest_stamp_exp10, 0);
+  EXPECT_EQ(src.counters().repeated_stamps, 1u);
+  const std::string warning = coarseStampWarning(src.counters());
+  EXPECT_NE(warning.find("3 frames on 2 distinct"), std::string::npos) << warning;
+  std::istringstream fine("(5.000001) can0 0B4#00\n(5.5) can0 0B4#00\n");
+  LogFrameSource ok(fine, LogFormat::kCandump, "test");
+  while (ok.read(&f, 0) == ReadStatus::kFrame) {
+  }
+  EXPECT_EQ(coarseStampWarning(ok.counters()), "");  // one microsecond stamp is enough
 }
 
 TEST(LogFrameSource, BundledSampleReadsCleanly) {

@@ -81,11 +81,16 @@ std::string coarseStampWarning(const LogCounters& counters);
 // Reads a log line by line, in large blocks (a file, standard input or a stream).
 class LogFrameSource : public FrameSource {
  public:
+  static constexpr size_t kBlockBytes = 1 << 20;    // read size
+  static constexpr size_t kMaxLineBytes = 1 << 16;  // a longer line is one bad line
+
   // Opens `path` ("-": standard input). Throws std::runtime_error when it cannot be opened or is
   // a directory.
   LogFrameSource(const std::string& path, LogFormat format);
-  // Reads from a stream the caller keeps alive.
-  LogFrameSource(std::istream& in, LogFormat format, std::string name);
+  // Reads from a stream the caller keeps alive, in blocks of block_bytes (tests and fuzzers use
+  // small ones to cross every line boundary); a line longer than max_line_bytes is one bad line.
+  LogFrameSource(std::istream& in, LogFormat format, std::string name, size_t block_bytes = kBlockBytes,
+                 size_t max_line_bytes = kMaxLineBytes);
   ~LogFrameSource() override;
   LogFrameSource(const LogFrameSource&) = delete;
   LogFrameSource& operator=(const LogFrameSource&) = delete;
@@ -98,8 +103,6 @@ class LogFrameSource : public FrameSource {
   // Frames stamped outside [min_s, max_s] become bad lines with this reason (a bag cannot hold them).
   void setStampRange(double min_s, double max_s, std::string reason);
 
-  static constexpr size_t kBlockBytes = 1 << 20;  // read size
-  static constexpr size_t kMaxLineBytes = 1 << 16;  // a longer line is one bad line
 
  private:
   enum class Next { kLine, kTooLong, kEnd };
@@ -114,6 +117,7 @@ class LogFrameSource : public FrameSource {
   std::string name_;
   LogCounters counters_;
   CsvColumns columns_;
+  size_t block_bytes_ = kBlockBytes, max_line_bytes_ = kMaxLineBytes;
   std::unique_ptr<char[]> buf_;
   size_t begin_ = 0, end_ = 0;  // unread bytes: buf_[begin_, end_)
   bool eof_ = false;

@@ -318,8 +318,14 @@ LogFrameSource::LogFrameSource(const std::string& path, LogFormat format)
   }
 }
 
-LogFrameSource::LogFrameSource(std::istream& in, LogFormat format, std::string name)
-    : in_(&in), format_(format), name_(std::move(name)), buf_(new char[kBlockBytes + kMaxLineBytes]) {}
+LogFrameSource::LogFrameSource(std::istream& in, LogFormat format, std::string name, size_t block_bytes,
+                               size_t max_line_bytes)
+    : in_(&in),
+      format_(format),
+      name_(std::move(name)),
+      block_bytes_(std::max<size_t>(block_bytes, 1)),
+      max_line_bytes_(std::max<size_t>(max_line_bytes, 1)),
+      buf_(new char[block_bytes_ + max_line_bytes_]) {}
 
 LogFrameSource::~LogFrameSource() {
   if (own_fd_) ::close(fd_);
@@ -339,15 +345,15 @@ bool LogFrameSource::fill() {
     end_ -= begin_;
     begin_ = 0;
   }
-  const size_t room = kBlockBytes + kMaxLineBytes - end_;
+  const size_t room = block_bytes_ + max_line_bytes_ - end_;
   size_t got = 0;
   if (in_) {
-    in_->read(buf_.get() + end_, static_cast<std::streamsize>(std::min(room, kBlockBytes)));
+    in_->read(buf_.get() + end_, static_cast<std::streamsize>(std::min(room, block_bytes_)));
     got = static_cast<size_t>(in_->gcount());
     if (in_->bad()) error_ = "read error on " + name_;
   } else {
     for (;;) {
-      const ssize_t n = ::read(fd_, buf_.get() + end_, std::min(room, kBlockBytes));
+      const ssize_t n = ::read(fd_, buf_.get() + end_, std::min(room, block_bytes_));
       if (n < 0 && errno == EINTR) continue;
       if (n < 0) error_ = "cannot read " + name_ + ": " + std::strerror(errno);
       got = n > 0 ? static_cast<size_t>(n) : 0;
@@ -367,12 +373,12 @@ LogFrameSource::Next LogFrameSource::nextLine(std::string_view* line) {
       const size_t len = static_cast<size_t>(static_cast<const char*>(nl) - b);
       *line = std::string_view(b, len);
       begin_ += len + 1;
-      return Next::kLine;
+      return len >= max_line_bytes_ ? Next::kTooLong : Next::kLine;  // the same whatever the block size
     }
-    if (avail >= kMaxLineBytes) {
+    if (avail >= max_line_bytes_) {
       // A line longer than any log line (binary garbage): one bad line, dropped up to its end,
       // so memory stays bounded whatever the input.
-      begin_ += kMaxLineBytes;
+      begin_ += max_line_bytes_;
       for (;;) {
         if (const void* nl = std::memchr(buf_.get() + begin_, '\n', end_ - begin_)) {
           begin_ = static_cast<size_t>(static_cast<const char*>(nl) - buf_.get()) + 1;
@@ -405,7 +411,7 @@ ReadStatus LogFrameSource::read(Frame* frame, double /*timeout_s*/) {
   for (Next n; (n = nextLine(&line)) != Next::kEnd;) {
     ++counters_.lines;
     if (n == Next::kTooLong) {
-      countBad("line longer than 64 KiB (not a text log?)");
+      countBad("line too long for a log line (not a text log?)");
       continue;
     }
     int exp10 = 0;
