@@ -38,6 +38,9 @@ class BlockWriter {
 // Appends the shortest decimal that reads back to v, laid out as nlohmann::json prints doubles
 // (fixed notation with ".0" for whole numbers up to 1e15, exponent beyond, "null" for nan/inf).
 char* writeJsonDouble(char* p, double v);
+// The same digits, faster for a value that is a decimal of `decimals` places (a rounded signal,
+// a stamp in microseconds): its digits are then an integer's. Any other value takes the general path.
+char* writeJsonDouble(char* p, double v, int decimals);
 
 // One frame as a JSON object: t, bus, id, extended, name (null if unknown), signals (name ->
 // physical value; {} unless the frame decoded), checksum_ok (null when the message has no checksum
@@ -58,6 +61,7 @@ class FrameJsonWriter {
     std::string key;  // "NAME":
     Kind kind;
     double factor;  // 10^decimals for kRounded
+    int decimals;
   };
   struct MessageFormat {
     std::string head;  // "name":"NAME","signals":{

@@ -87,26 +87,12 @@ bool BlockWriter::flush() {
   return error_.empty();
 }
 
-char* writeJsonDouble(char* p, double v) {
-  if (!std::isfinite(v)) return put(p, "null");
-  if (std::signbit(v)) {
-    *p++ = '-';
-    v = -v;
-  }
-  if (v == 0) return put(p, "0.0");
-  // Shortest round-trip digits in scientific form: d[.ddd]e±XX.
-  char sci[32];
-  char* const end = std::to_chars(sci, sci + sizeof sci, v, std::chars_format::scientific).ptr;
-  char digits[20];
-  int k = 0;
-  const char* c = sci;
-  for (; c < end && *c != 'e'; ++c)
-    if (*c != '.') digits[k++] = *c;
-  int x = 0;
-  std::from_chars(c + 1 + (c[1] == '+'), end, x);
-  // nlohmann's layout (format_buffer with min_exp -4, max_exp 15): n is the position of the
-  // decimal point relative to the first digit.
-  const int n = x + 1;
+namespace {
+
+// nlohmann::json's layout of a double's shortest digits (format_buffer with min_exp -4 and
+// max_exp 15): `point` is the decimal point's position relative to the first of the k digits.
+char* layoutDigits(char* p, const char* digits, int k, int point) {
+  const int n = point;
   if (k <= n && n <= 15) {  // digits000.0
     std::memcpy(p, digits, k);
     std::memset(p + k, '0', n - k);
@@ -141,6 +127,51 @@ char* writeJsonDouble(char* p, double v) {
   return putInt(p, e);
 }
 
+constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12};
+
+}  // namespace
+
+char* writeJsonDouble(char* p, double v) {
+  if (!std::isfinite(v)) return put(p, "null");
+  if (std::signbit(v)) {
+    *p++ = '-';
+    v = -v;
+  }
+  if (v == 0) return put(p, "0.0");
+  // Shortest round-trip digits in scientific form: d[.ddd]e±XX.
+  char sci[32];
+  char* const end = std::to_chars(sci, sci + sizeof sci, v, std::chars_format::scientific).ptr;
+  char digits[20];
+  int k = 0;
+  const char* c = sci;
+  for (; c < end && *c != 'e'; ++c)
+    if (*c != '.') digits[k++] = *c;
+  int x = 0;
+  std::from_chars(c + 1 + (c[1] == '+'), end, x);
+  return layoutDigits(p, digits, k, x + 1);
+}
+
+char* writeJsonDouble(char* p, double v, int decimals) {
+  // The decimal D = n / 10^decimals is the shortest representation of v when it reads back to v
+  // (the division of two exact doubles is correctly rounded) and its grid is coarser than two
+  // ulps: every decimal with fewer digits then lies at least 10^-decimals away, outside v's
+  // rounding interval. Then the digits are an integer's, without the general shortest search.
+  const double a = std::fabs(v);
+  if (decimals >= 0 && decimals <= 12 && std::isfinite(v) && a != 0) {
+    const double n = std::nearbyint(a * kPow10[decimals]);
+    if (n < 9007199254740992.0 && n / kPow10[decimals] == a &&
+        1.0 / kPow10[decimals] > 2 * (std::nextafter(a, HUGE_VAL) - a)) {
+      char digits[24];
+      const int len = static_cast<int>(std::to_chars(digits, digits + sizeof digits, static_cast<uint64_t>(n)).ptr - digits);
+      int k = len, d = decimals;
+      while (k > 1 && d > 0 && digits[k - 1] == '0') --k, --d;  // 72.40 -> 72.4
+      if (std::signbit(v)) *p++ = '-';
+      return layoutDigits(p, digits, k, len - decimals);
+    }
+  }
+  return writeJsonDouble(p, v);
+}
+
 FrameJsonWriter::FrameJsonWriter(const CompiledDbc& dbc) : dbc_(dbc) {
   size_t most = 0;
   for (int m = 0; m < dbc.message_count; ++m) {
@@ -153,11 +184,13 @@ FrameJsonWriter::FrameJsonWriter(const CompiledDbc& dbc) : dbc_(dbc) {
       SignalFormat sf;
       sf.key = jsonString(s.name) + ":";
       sf.factor = 1;
+      sf.decimals = -1;
       if (s.is_integer && !s.is_float) {
         sf.kind = (!s.is_signed && s.length == 64 && s.offset >= 0) ? Kind::kUnsigned : Kind::kSigned;
       } else {
         const int d = decimalsOf(s.scale, s.offset);
         sf.kind = d >= 0 ? Kind::kRounded : Kind::kDouble;
+        sf.decimals = d;
         if (d >= 0) sf.factor = std::pow(10.0, d);
       }
       f.bound += sf.key.size() + kNumberBytes + 1;
@@ -190,7 +223,7 @@ size_t FrameJsonWriter::bound(const Frame& frame) const {
 
 char* FrameJsonWriter::write(const Frame& frame, char* p, codec::DecodeStatus* status) const {
   p = put(p, "{\"t\":");
-  p = writeJsonDouble(p, frame.stamp_s);
+  p = writeJsonDouble(p, frame.stamp_s, 6);  // logs stamp in microseconds (others take the general path)
   p = put(p, ",\"bus\":");
   p = putInt(p, static_cast<unsigned>(frame.bus));
   p = put(p, ",\"id\":");
@@ -216,7 +249,7 @@ char* FrameJsonWriter::write(const Frame& frame, char* p, codec::DecodeStatus* s
         switch (sf.kind) {
           case Kind::kUnsigned: p = putInt(p, static_cast<uint64_t>(v.ivalue)); break;
           case Kind::kSigned: p = putInt(p, v.ivalue); break;
-          case Kind::kRounded: p = writeJsonDouble(p, std::round(v.value * sf.factor) / sf.factor); break;
+          case Kind::kRounded: p = writeJsonDouble(p, std::round(v.value * sf.factor) / sf.factor, sf.decimals); break;
           case Kind::kDouble: p = writeJsonDouble(p, v.value); break;
         }
       }
