@@ -102,6 +102,17 @@ def test_can_to_bag_sample(tmp_path):
     bag.close()
 
 
+def test_can_to_bag_lz4(tmp_path):
+    out = str(tmp_path / "lz4.bag")
+    r = run([TO_BAG, "--lz4", CANDUMP, out])
+    assert r.returncode == 0, r.stderr
+    bag = rosbag.Bag(out)
+    assert bag.get_compression_info().compression == "lz4"
+    assert bag.get_message_count(topic_filters=["/car/can/rx"]) == sum(1 for _ in open(CANDUMP))
+    assert bag.get_message_count(topic_filters=["/car/radar/tracks"]) == 1200
+    bag.close()
+
+
 def test_can_to_bag_errors(tmp_path):
     assert run([TO_BAG, CANDUMP]).returncode == 2
     r = run([TO_BAG, "-", str(tmp_path / "x.bag")], stdin="\n\nnot a log\n")
