@@ -1,7 +1,7 @@
 // libFuzzer: arbitrary text through the csv log source (line parser and block reader). The
 // reader must give the same frames and counts whatever its block size: the input is read once in
-// one large block and once in blocks of 1-16 bytes (with a 64-byte line limit both times), the
-// first input byte choosing the small size.
+// one block and once in blocks of 1-16 bytes (the first input byte chooses), with a 512-byte line
+// limit both times (a 64-byte CAN FD line fits).
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -14,7 +14,7 @@
 namespace {
 std::vector<can_to_ros::Frame> readAll(const std::string& text, size_t block, can_to_ros::LogCounters* c) {
   std::istringstream in(text);
-  can_to_ros::LogFrameSource src(in, can_to_ros::LogFormat::kCsv, "fuzz", block, 64);
+  can_to_ros::LogFrameSource src(in, can_to_ros::LogFormat::kCsv, "fuzz", block, 512);
   std::vector<can_to_ros::Frame> frames;
   can_to_ros::Frame f;
   while (src.read(&f, 0) == can_to_ros::ReadStatus::kFrame) {
@@ -32,7 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const size_t small = 1 + data[0] % 16;
   const std::string text(reinterpret_cast<const char*>(data + 1), size - 1);
   can_to_ros::LogCounters a, b;
-  const auto fa = readAll(text, 1 << 16, &a);
+  const auto fa = readAll(text, 4096, &a);  // -max_len=4096: one block
   const auto fb = readAll(text, small, &b);
   if (fa.size() != fb.size() || a.lines != b.lines || a.bad_lines != b.bad_lines || a.skipped != b.skipped ||
       a.first_bad_line != b.first_bad_line || a.first_bad_reason != b.first_bad_reason)

@@ -19,9 +19,12 @@ class BlockWriter {
   ~BlockWriter();  // flushes
   BlockWriter(const BlockWriter&) = delete;
   BlockWriter& operator=(const BlockWriter&) = delete;
-  // Room for n bytes (n <= block_bytes); write them, then commit(the end of what was written).
+  // Room for n bytes; write them, then commit(the end of what was written).
   char* reserve(size_t n) {
-    if (cap_ - len_ < n) flush();
+    if (cap_ - len_ < n) {
+      flush();
+      if (n > cap_) buf_.resize(cap_ = n);  // a larger line than a block: the block grows
+    }
     return buf_.data() + len_;
   }
   void commit(const char* end) { len_ = static_cast<size_t>(end - buf_.data()); }
@@ -49,8 +52,9 @@ char* writeJsonDouble(char* p, double v, int decimals);
 class FrameJsonWriter {
  public:
   explicit FrameJsonWriter(const CompiledDbc& dbc);
-  // The most bytes write() can produce for this frame.
+  // The most bytes write() can produce for this frame, and for any frame.
   size_t bound(const Frame& frame) const;
+  size_t maxBound() const { return max_bound_; }
   // Writes the object (no newline) at p and returns its end. *status: the decode status
   // (kUnknownId for error frames, which have no message).
   char* write(const Frame& frame, char* p, codec::DecodeStatus* status) const;
@@ -74,6 +78,7 @@ class FrameJsonWriter {
   std::vector<MessageFormat> formats_;  // by index in dbc_.messages
   std::vector<int16_t> standard_;       // standard id -> index in dbc_.messages, -1 if none
   mutable std::vector<codec::SignalValue> values_;
+  size_t max_bound_ = 0;
 };
 
 }  // namespace can_to_ros

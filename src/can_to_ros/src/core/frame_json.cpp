@@ -172,7 +172,9 @@ char* writeJsonDouble(char* p, double v, int decimals) {
   return writeJsonDouble(p, v);
 }
 
-FrameJsonWriter::FrameJsonWriter(const CompiledDbc& dbc) : dbc_(dbc) {
+constexpr size_t kFixedBytes = 200;  // t, bus, id, extended, checksum_ok, error and punctuation
+
+FrameJsonWriter::FrameJsonWriter(const CompiledDbc& dbc) : dbc_(dbc), max_bound_(kFixedBytes) {
   size_t most = 0;
   for (int m = 0; m < dbc.message_count; ++m) {
     const codec::MessageInfo& info = dbc.messages[m];
@@ -197,6 +199,7 @@ FrameJsonWriter::FrameJsonWriter(const CompiledDbc& dbc) : dbc_(dbc) {
       f.signals.push_back(std::move(sf));
     }
     most = std::max<size_t>(most, info.n_signals);
+    max_bound_ = std::max(max_bound_, kFixedBytes + f.bound);
     formats_.push_back(std::move(f));
   }
   values_.resize(std::max<size_t>(most, 1));
@@ -216,9 +219,8 @@ const codec::MessageInfo* FrameJsonWriter::find(const Frame& frame) const {
 }
 
 size_t FrameJsonWriter::bound(const Frame& frame) const {
-  constexpr size_t kFixed = 200;  // t, bus, id, extended, checksum_ok, error and punctuation
   const codec::MessageInfo* info = find(frame);
-  return kFixed + (info ? formats_[info - dbc_.messages].bound : 0);
+  return kFixedBytes + (info ? formats_[info - dbc_.messages].bound : 0);
 }
 
 char* FrameJsonWriter::write(const Frame& frame, char* p, codec::DecodeStatus* status) const {

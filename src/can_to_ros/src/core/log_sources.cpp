@@ -79,17 +79,14 @@ const char* parseStamp(std::string_view s, double* out, int* exp10) {
   const char* const e = b + s.size();
   const char* p = b;
   int frac_digits = 0, digits = 0;
-  uint64_t mantissa = 0;  // the digits as an integer while they fit 19 digits
-  while (p < e && *p >= '0' && *p <= '9') {
-    if (digits < 19) mantissa = mantissa * 10 + static_cast<uint64_t>(*p - '0');
-    ++p, ++digits;
-  }
+  uint64_t mantissa = 0;  // the digits as an integer (used only when there are at most 19)
+  for (unsigned d; p < e && (d = static_cast<unsigned>(*p - '0')) <= 9; ++p) mantissa = mantissa * 10 + d;
+  digits = static_cast<int>(p - b);
   if (p < e && *p == '.') {
-    ++p;
-    while (p < e && *p >= '0' && *p <= '9') {
-      if (digits < 19) mantissa = mantissa * 10 + static_cast<uint64_t>(*p - '0');
-      ++p, ++frac_digits, ++digits;
-    }
+    const char* const f = ++p;
+    for (unsigned d; p < e && (d = static_cast<unsigned>(*p - '0')) <= 9; ++p) mantissa = mantissa * 10 + d;
+    frac_digits = static_cast<int>(p - f);
+    digits += frac_digits;
   }
   if (digits == 0) return "bad timestamp";
   if (p == e && digits <= 19 && mantissa < (uint64_t{1} << 53) && frac_digits <= 22) {

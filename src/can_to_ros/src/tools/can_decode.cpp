@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
   uint64_t decoded = 0, bad_length = 0, bad_checksum = 0, unknown = 0, error_frames = 0;
   ReadStatus st;
   while ((st = src->read(&f, 0)) == ReadStatus::kFrame) {
-    char* p = out.reserve(json.bound(f) + 1);
+    char* p = out.reserve(json.maxBound() + 1);
     codec::DecodeStatus ds;
     p = json.write(f, p, &ds);
     *p++ = '\n';
