@@ -3,7 +3,7 @@
 (bench/cantools_decode.py), in the same run, on a radar-heavy candump log it builds; prints both
 rates and the ratio (target >= 20x, goal 50x). With --can-to-bag [PATH ...] it also times
 can_to_bag on the same log (log -> bag with every topic and /car/can/rx), each PATH given (e.g.
-an older build next to the new one).
+an older build next to the new one; a PATH may carry options: "devel/lib/can_to_ros/can_to_bag --lz4").
 
   .venv/bin/python src/can_to_ros/bench/can_decode_vs_cantools.py [--lines 200000] [--rounds 5]
 
@@ -20,6 +20,7 @@ import json
 import math
 import os
 import resource
+import shlex
 import shutil
 import subprocess
 import sys
@@ -98,7 +99,7 @@ def main():
     if a.can_to_bag is not None and not a.can_to_bag:
         a.can_to_bag = [os.path.join(devel, "lib", "can_to_ros", "can_to_bag")]
     bags = a.can_to_bag or []
-    for exe in [a.can_decode] + bags:
+    for exe in [a.can_decode] + [shlex.split(b)[0] for b in bags]:
         if not os.access(exe, os.X_OK):
             sys.exit(f"bench: {exe} not built (bash scripts/build.sh)")
     tmp = a.keep or tempfile.mkdtemp(prefix="can_decode_bench_")
@@ -121,7 +122,7 @@ def main():
             bag = os.path.join(tmp, f"out{k}.bag")
             if os.path.exists(bag):
                 os.remove(bag)
-            bb = timed([exe, log, bag], os.devnull)
+            bb = timed(shlex.split(exe) + [log, bag], os.devnull)
             best_bag[exe] = min(best_bag[exe], bb)
             line += f", can_to_bag[{k}] {n / bb[0]:,.0f} frames/s"
         print(line, flush=True)
