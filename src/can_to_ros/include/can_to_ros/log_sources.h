@@ -15,7 +15,7 @@
 namespace can_to_ros {
 
 enum class LineParse {
-  kFrame,  // *frame holds the line's frame
+  kFrame,  // *frame holds the line's frame (otherwise *frame may have been changed)
   kSkip,   // a comment or the CSV header: not a frame, not an error
   kBad,    // a line that should have been a frame and is not; *why says why
 };

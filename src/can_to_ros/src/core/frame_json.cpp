@@ -261,9 +261,8 @@ char* FrameJsonWriter::write(const Frame& frame, char* p, codec::DecodeStatus* s
   if (!info || !info->has_checksum) {
     p = put(p, "null");
   } else {
-    const bool ok = frame.dlc == info->length &&
-                    frame.data[info->length - 1] == codec::toyotaChecksum(frame.id, frame.data.data(), frame.dlc);
-    p = ok ? put(p, "true") : put(p, "false");
+    // decode() checked the length, then the checksum: kOk means both held.
+    p = st == codec::DecodeStatus::kOk ? put(p, "true") : put(p, "false");
   }
   if (frame.is_error) {
     p = put(p, ",\"error\":\"error_frame\"");

@@ -158,7 +158,10 @@ LineParse parseCandumpLine(std::string_view line, Frame* f, std::string* why, in
   size_t close = 1;
   while (close < line.size() && line[close] != ')') ++close;
   if (close == line.size()) return bad(why, "unterminated (timestamp)");
-  Frame out;
+  // Fills *f in place (no copy of the 64-byte payload); on a bad line *f is unspecified.
+  Frame& out = *f;
+  out.is_extended = out.is_error = false;
+  out.dlc = 0;
   int exp10 = 0;
   if (const char* e = parseStamp(line.substr(1, close - 1), &out.stamp_s, &exp10)) return bad(why, e);
   std::string_view rest = trim(line.substr(close + 1));
@@ -208,7 +211,7 @@ LineParse parseCandumpLine(std::string_view line, Frame* f, std::string* why, in
     if (data.size() > 1 && !(data.size() == 2 && data[1] >= '0' && data[1] <= '8'))
       return bad(why, "bad remote frame (ID#R or ID#R<dlc 0-8>)");
     out.dlc = 0;  // remote frame: no payload
-    *f = out;
+    out.data.fill(0);
     if (stamp_exp10) *stamp_exp10 = exp10;
     return LineParse::kFrame;
   }
@@ -216,7 +219,7 @@ LineParse parseCandumpLine(std::string_view line, Frame* f, std::string* why, in
     return bad(why, fd ? "CAN FD data is not an even number of hex digits within 64 bytes"
                        : "data is not an even number of hex digits within 8 bytes (classic CAN)");
   if (fd && !isCanLength(out.dlc)) return bad(why, "CAN FD data of a length no DLC codes (0-8, 12, 16, 20, 24, 32, 48, 64 bytes)");
-  *f = out;
+  std::memset(out.data.data() + out.dlc, 0, out.data.size() - out.dlc);  // as a fresh Frame
   if (stamp_exp10) *stamp_exp10 = exp10;
   return LineParse::kFrame;
 }
