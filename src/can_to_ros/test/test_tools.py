@@ -278,3 +278,50 @@ def test_can_to_bag_interrupted_leaves_nothing(tmp_path):
     p.wait(timeout=10)
     assert p.returncode == -signal.SIGTERM
     assert os.listdir(tmp_path) == []
+
+
+# ---- issue 14: the numbers are the shortest decimals, laid out as before -----------------------
+
+def nlohmann_layout(x):
+    """Independent oracle: Python's repr (David Gay's shortest digits) laid out as nlohmann-json
+    prints doubles (fixed up to 15 integer digits with '.0' for whole numbers, else d.ddde+XX)."""
+    import decimal
+    import math
+    if x == 0:
+        return "-0.0" if math.copysign(1, x) < 0 else "0.0"
+    sign = "-" if x < 0 else ""
+    t = decimal.Decimal(repr(abs(x))).normalize().as_tuple()
+    digits = "".join(map(str, t.digits))
+    k, n = len(digits), len(digits) + t.exponent
+    if k <= n <= 15:
+        return sign + digits + "0" * (n - k) + ".0"
+    if 0 < n <= 15:
+        return sign + digits[:n] + "." + digits[n:]
+    if -4 < n <= 0:
+        return sign + "0." + "0" * -n + digits
+    e = n - 1
+    return sign + digits[0] + ("." + digits[1:] if k > 1 else "") + "e" + ("-" if e < 0 else "+") + "%02d" % abs(e)
+
+
+def test_can_decode_numbers_are_shortest_decimals():
+    import random
+    rng = random.Random(14)
+    ids = [0x0B4, 0x0AA, 0x180, 0x181, 0x1A0, 0x1D2, 0x2C1, 0x343]
+    lines = []
+    for i in range(2500):
+        fid = rng.choice(ids)
+        data = bytearray(rng.randrange(256) for _ in range(8))
+        data[7] = (8 + (fid & 0xFF) + (fid >> 8) + sum(data[:7])) & 0xFF  # Toyota rule, dbc/README.md
+        decimals = rng.randrange(0, 10)
+        # from 2^32 s on, a microsecond is less than two ulps: the digits are no longer the integer's
+        t = rng.uniform(*rng.choice([(0, 10), (0, 4.2e9), (4.3e9, 9e9), (9e9, 1e11)]))
+        lines.append(f"({t:.{decimals}f}) can{rng.randrange(2)} {fid:03X}#{data.hex().upper()}")
+    r = run([DECODE, "-"], stdin="\n".join(lines) + "\n")
+    assert r.returncode == 0, r.stderr
+    n_numbers = 0
+    for line in r.stdout.splitlines():
+        o = json.loads(line, parse_float=str)  # the number's text as printed
+        for text in [o["t"]] + [v for v in o["signals"].values() if isinstance(v, str)]:
+            assert text == nlohmann_layout(float(text)), (text, line)
+            n_numbers += 1
+    assert n_numbers > 5000
