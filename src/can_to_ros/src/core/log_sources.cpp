@@ -337,15 +337,17 @@ void LogFrameSource::setStampRange(double min_s, double max_s, std::string reaso
   stamp_reason_ = std::move(reason);
 }
 
-// Moves the unread tail to the front and appends one block. False when nothing more came.
+// Appends one block, first moving the unread tail (shorter than a line) to the front when a
+// block no longer fits behind it. False when nothing more came.
 bool LogFrameSource::fill() {
   if (eof_) return false;
-  if (begin_ > 0) {
+  const size_t capacity = block_bytes_ + max_line_bytes_;
+  if (capacity - end_ < block_bytes_) {
     std::memmove(buf_.get(), buf_.get() + begin_, end_ - begin_);
     end_ -= begin_;
     begin_ = 0;
   }
-  const size_t room = block_bytes_ + max_line_bytes_ - end_;
+  const size_t room = capacity - end_;
   size_t got = 0;
   if (in_) {
     in_->read(buf_.get() + end_, static_cast<std::streamsize>(std::min(room, block_bytes_)));
