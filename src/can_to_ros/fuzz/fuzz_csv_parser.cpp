@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "can_to_ros/log_sources.h"
+#include "can_to_ros/core/log_sources.h"
 
 namespace {
 std::vector<can_to_ros::Frame> readAll(const std::string& text, size_t block, can_to_ros::LogCounters* c) {

@@ -6,10 +6,10 @@
 #include <cstring>
 #include <vector>
 
-#include "can_to_ros/codec_registry.h"
+#include "can_to_ros/core/codec_registry.h"
+#include "can_to_ros/core/frame_json.h"
+#include "can_to_ros/core/vehicle_state_assembler.h"
 #include "can_to_ros/dbc/codec.h"
-#include "can_to_ros/frame_json.h"
-#include "can_to_ros/vehicle_state_assembler.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 4) return 0;

@@ -220,7 +220,7 @@ HEADER = Template("""\
 #include <cstdint>
 #include <cstring>
 
-#include "can_to_ros/codec_runtime.h"
+#include "can_to_ros/core/codec_runtime.h"
 
 namespace can_to_ros {
 namespace $ns {

@@ -5,9 +5,9 @@
 #include <sstream>
 #include <vector>
 
-#include "can_to_ros/log_sources.h"
-#include "can_to_ros/queue_source.h"
-#include "can_to_ros/replay_pacer.h"
+#include "can_to_ros/core/log_sources.h"
+#include "can_to_ros/core/queue_source.h"
+#include "can_to_ros/core/replay_pacer.h"
 
 using namespace can_to_ros;
 

@@ -1,4 +1,4 @@
-#include "can_to_ros/frame_json.h"
+#include "can_to_ros/core/frame_json.h"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-#include "can_to_ros/log_sources.h"
+#include "can_to_ros/core/log_sources.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -9,9 +9,14 @@
 #include "can_to_ros/LeadVehicle.h"
 #include "can_to_ros/RadarTracks.h"
 #include "can_to_ros/VehicleState.h"
-#include "can_to_ros/vehicle_state_assembler.h"
+#include "can_to_ros/core/vehicle_state_assembler.h"
 
 namespace can_to_ros {
+
+// The one DriveMode (core/drive_mode.h) is VehicleState's DRIVE_MODE_* constants.
+static_assert(static_cast<uint8_t>(DriveMode::kNormal) == VehicleState::DRIVE_MODE_NORMAL, "DriveMode");
+static_assert(static_cast<uint8_t>(DriveMode::kSport) == VehicleState::DRIVE_MODE_SPORT, "DriveMode");
+static_assert(static_cast<uint8_t>(DriveMode::kEco) == VehicleState::DRIVE_MODE_ECO, "DriveMode");
 
 inline ros::Time toRosTime(double t_s) {
   ros::Time t;

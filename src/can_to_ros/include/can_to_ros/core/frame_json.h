@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "can_to_ros/codec_registry.h"
+#include "can_to_ros/core/codec_registry.h"
 
 namespace can_to_ros {
 
