@@ -10,6 +10,7 @@
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <depend>std_msgs</depend>
+  <depend>middleway_common</depend>
   <depend>roscpp</depend>
   <depend>nodelet</depend>
   <depend>can_to_ros</depend>
@@ -21,6 +22,8 @@
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-yaml</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>

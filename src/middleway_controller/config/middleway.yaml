@@ -1,6 +1,7 @@
 # Defaults of the middleway pipeline (the paper's / deployment's values). Loaded by
 # launch/middleway.launch into each nodelet's private namespace; every value is also
 # reconfigurable at run time (rosrun rqt_reconfigure rqt_reconfigure, or dynparam).
+# The defaults live in the core structs; test/test_defaults.py fails when a value here differs.
 prevailing_speed_estimator:
   window_s: 5.0
   min_observations: 100        # deployment: 100 detections = 5 track-seconds at the radar's 20 Hz
@@ -21,6 +22,8 @@ speed_selector:
   max_vsl_age_s: 3.0
 speed_controller:
   kp: 0.8
+  nominal_accel_min_mps2: -3.0   # the deployment's nominal clamp; the barrier may use accel_min_mps2
+  nominal_accel_max_mps2: 1.5
   ramp_up_mps2: 1.5
   ramp_down_mps2: 2.0
   cbf_k: 0.1
@@ -35,5 +38,15 @@ speed_controller:
   accel_max_mps2: 2.0
   jerk_limit_mps3: 5.0
   barrier_bypasses_jerk_limit: true
+  standstill_speed_mps: 0.3
+  standstill_hold_mps2: -1.0
+  start_done_speed_mps: 3.0
+  fcw_ttc_threshold_s: 6.0
+  fcw_demand_persist_s: 0.0
+  fcw_lead_accel_window_s: 0.5
+  fcw_hold_s: 2.0
+  cut_in_gap_drop_m: 5.0
+  cut_in_window_s: 2.0
+  cut_in_demand_mps2: -2.5
   max_ego_age_s: 0.2
   watchdog_rate_hz: 10.0

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "middleway_controller/core/cbf_filter.h"
+#include "middleway_controller/core/forward_collision_warning.h"
 #include "middleway_controller/core/prevailing_speed_estimator.h"
 #include "middleway_controller/core/speed_controller.h"
 #include "middleway_controller/core/speed_ramp.h"
@@ -422,6 +423,232 @@ TEST(SpeedController, ModeAtEachBoundary) {
   in.lead = LeadMeasurement{true, 55.0 - 1e-6, 0.0, 3.0};
   ctl.reset();
   EXPECT_EQ(ctl.step(in).mode, Mode::kCbf);
+}
+
+// ---------------------------------------------------------------- nominal clamp, hold back, low speed
+TEST(SpeedController, NominalClampIsTheDeploymentsWhileTheBarrierHasTheFullAuthority) {
+  SpeedControllerConfig cfg;
+  EXPECT_DOUBLE_EQ(cfg.nominal_accel_min_mps2, -3.0);
+  EXPECT_DOUBLE_EQ(cfg.nominal_accel_max_mps2, 1.5);
+  EXPECT_DOUBLE_EQ(cfg.limits.accel_min_mps2, -3.5);
+  cfg.limits.jerk_limit_mps3 = 0.0;
+  cfg.ramp.rate_up_mps2 = cfg.ramp.rate_down_mps2 = 5.0;
+  SpeedController ctl(cfg);
+  ControlInput in;
+  in.engaged = true;
+  in.v_ego_mps = 20.0;
+  in.v_des_mps = 30.0;
+  in.selector_mode = Mode::kVsl;
+  in.lead = LeadMeasurement{true, 250.0, 0.0, 0.0};
+  ctl.step(in);
+  in.t_s = in.lead->t_s = 1.0;  // ramp 25: 0.8 * 5 = 4 -> 1.5
+  ControlOutput out = ctl.step(in);
+  EXPECT_DOUBLE_EQ(out.u_nom_mps2, 1.5);
+  EXPECT_DOUBLE_EQ(out.u_mps2, 1.5);
+  in.v_des_mps = 10.0;
+  in.t_s = in.lead->t_s = 2.0;  // ramp 20 then down to 20 - 5 = 15: 0.8 * -5 = -4 -> -3.0
+  ctl.step(in);
+  in.t_s = in.lead->t_s = 3.0;
+  out = ctl.step(in);
+  EXPECT_DOUBLE_EQ(out.u_nom_mps2, -3.0);
+  EXPECT_DOUBLE_EQ(out.u_mps2, -3.0);
+  // the barrier may ask for more: a close, slower lead gets -3.5 (the car's limit)
+  in.lead = LeadMeasurement{true, 20.0, -8.0, 3.02};
+  in.t_s = 3.02;
+  out = ctl.step(in);
+  EXPECT_LT(out.cbf.u_safe_mps2, -3.5);
+  EXPECT_DOUBLE_EQ(out.u_mps2, -3.5);
+  EXPECT_EQ(out.mode, Mode::kCbf);
+}
+
+TEST(SpeedController, HoldBackIsItsOwnStateNotTheBarrier) {
+  SpeedController ctl;
+  ControlInput in;
+  in.t_s = 10.0;
+  in.engaged = true;
+  in.v_ego_mps = 20.0;
+  in.v_des_mps = 25.0;
+  in.selector_mode = Mode::kNormal;
+  ctl.step(in);  // engagement, ramp at 20
+  in.t_s = 10.5;  // u_nom = 0.8 * 0.75 > 0, no lead message ever
+  ControlOutput out = ctl.step(in);
+  EXPECT_GT(out.u_nom_mps2, 0.0);
+  EXPECT_TRUE(out.cbf.hold_back);
+  EXPECT_EQ(out.cbf.hold_back_reason, "no lead message received");
+  EXPECT_DOUBLE_EQ(out.cbf.u_safe_mps2, 0.0);
+  EXPECT_TRUE(std::isinf(out.cbf.u_barrier_mps2));
+  EXPECT_LE(out.u_mps2, 0.0);
+  EXPECT_EQ(out.mode, Mode::kNormal);  // not CBF: no lead is constraining us
+  // a stale "no lead" (0.8 s old, max 0.5 s)
+  in.lead = LeadMeasurement{false, 0.0, 0.0, 9.8};
+  in.t_s = 10.6;
+  out = ctl.step(in);
+  EXPECT_TRUE(out.cbf.hold_back);
+  EXPECT_EQ(out.cbf.hold_back_reason, "lead information 0.80 s old (max 0.50 s)");
+  EXPECT_EQ(out.mode, Mode::kNormal);
+  // a fresh "no lead": no hold back, the nominal command
+  in.lead = LeadMeasurement{false, 0.0, 0.0, 10.62};
+  in.t_s = 10.62;
+  out = ctl.step(in);
+  EXPECT_FALSE(out.cbf.hold_back);
+  EXPECT_TRUE(out.cbf.hold_back_reason.empty());
+  // a stale lead whose propagated barrier binds below the nominal: that is CBF (a lead acts)
+  in.lead = LeadMeasurement{true, 30.0, -2.0, 10.0};
+  in.t_s = 10.64;
+  out = ctl.step(in);
+  EXPECT_TRUE(out.cbf.hold_back);
+  EXPECT_LT(out.cbf.u_barrier_mps2, out.u_nom_mps2);
+  EXPECT_EQ(out.mode, Mode::kCbf);
+}
+
+TEST(SpeedController, HoldsTheBrakeAtAStopAndDoesNotBrakeWhenStartingOff) {
+  SpeedControllerConfig cfg;
+  SpeedController ctl(cfg);
+  ControlInput in;
+  in.engaged = true;
+  in.v_ego_mps = 0.0;
+  in.v_des_mps = 0.0;
+  in.selector_mode = Mode::kVsl;
+  double t = 0.0;
+  ControlOutput out;
+  for (int k = 0; k < 50; ++k, t += 0.02) {  // 1 s stopped, nothing asks to move
+    in.t_s = t;
+    in.lead = LeadMeasurement{true, 20.0, 0.0, t};  // a stopped car 20 m ahead (beyond s_min)
+    out = ctl.step(in);
+  }
+  EXPECT_TRUE(out.standstill_hold);
+  EXPECT_DOUBLE_EQ(out.u_mps2, -1.0);  // the holding brake
+  // the car ahead leaves: the setpoint rises; the first command is not braking
+  in.v_des_mps = 10.0;
+  bool first = true;
+  for (int k = 0; k < 100; ++k, t += 0.02) {
+    in.t_s = t;
+    in.lead = LeadMeasurement{true, 60.0 + k * 0.2, 0.0, t};
+    out = ctl.step(in);
+    EXPECT_GE(out.u_mps2, 0.0) << k;  // never a braking command while starting off
+    if (first) {
+      EXPECT_TRUE(out.starting_off);
+      EXPECT_FALSE(out.standstill_hold);
+      first = false;
+    }
+    in.v_ego_mps += out.u_mps2 * 0.02;
+  }
+  // while starting off (below 3 m/s) a negative nominal is cut to 0, the barrier still brakes
+  SpeedController c2(cfg);
+  in.v_ego_mps = 0.0;
+  in.v_des_mps = 5.0;
+  in.t_s = 100.0;
+  in.lead = LeadMeasurement{true, 80.0, 0.0, 100.0};
+  c2.step(in);  // engagement at a stop: the ramp starts at 0, u_nom = 0: hold
+  in.t_s = 100.02;
+  in.lead->t_s = 100.02;
+  EXPECT_TRUE(c2.step(in).starting_off);  // the ramp rose: asked to move
+  in.v_ego_mps = 2.0;
+  in.v_des_mps = 1.0;  // nominal negative
+  in.t_s = 100.04;
+  in.lead->t_s = 100.04;
+  out = c2.step(in);
+  EXPECT_TRUE(out.starting_off);
+  EXPECT_LT(out.u_nom_mps2, 0.0);
+  EXPECT_DOUBLE_EQ(out.u_mps2, 0.0);
+  in.lead = LeadMeasurement{true, 10.0, -2.0, 100.06};  // a close, slower car: the barrier brakes
+  in.t_s = 100.06;
+  out = c2.step(in);
+  EXPECT_LT(out.u_mps2, 0.0);
+}
+
+// ---------------------------------------------------------------- forward-collision warning
+TEST(ForwardCollisionWarning, TimeToContactByHand) {
+  // 20 m behind a car 10 m/s slower, no braking: 2 s
+  EXPECT_NEAR(*timeToContact(20.0, 20.0, 0.0, 10.0, 0.0), 2.0, 1e-12);
+  // 30 m/s braking at -3.5 towards a stopped car 100 m ahead: 100 = 30 t - 1.75 t^2
+  EXPECT_NEAR(*timeToContact(100.0, 30.0, -3.5, 0.0, 0.0), (30.0 - std::sqrt(200.0)) / 3.5, 1e-9);
+  // ... 130 m ahead: the car stops in 128.57 m, no contact
+  EXPECT_FALSE(timeToContact(130.0, 30.0, -3.5, 0.0, 0.0).has_value());
+  // both at 30 m/s, 75 m apart, lead braking at -6 to rest (75 m), ego at -3.5 (128.6 m): no
+  // contact; at -9 the lead stops in 50 m after 3.33 s, and the ego's 128.6 m exceed 125 m:
+  // contact after the lead stopped: 125 = 30 t - 1.75 t^2
+  EXPECT_FALSE(timeToContact(75.0, 30.0, -3.5, 30.0, -6.0).has_value());
+  EXPECT_NEAR(*timeToContact(75.0, 30.0, -3.5, 30.0, -9.0), (30.0 - std::sqrt(900.0 - 875.0)) / 3.5, 1e-9);
+  EXPECT_DOUBLE_EQ(*timeToContact(0.0, 10.0, 0.0, 10.0, 0.0), 0.0);
+}
+
+TEST(ForwardCollisionWarning, WarnsOnACollisionCourseHoldsAndClears) {
+  ForwardCollisionWarning fcw;
+  FcwInput in;
+  in.engaged = true;
+  in.lead_fresh = true;
+  in.v_ego_mps = 30.0;
+  in.u_barrier_mps2 = -1.0;
+  // a lead braking at -9 m/s^2 from 30 m/s, 75 m ahead: contact in 4.2 s even at -3.5
+  double vl = 30.0, gap = 75.0;
+  FcwOutput out;
+  for (int k = 0; k <= 25; ++k) {
+    in.t_s = k * 0.02;
+    in.gap_m = gap;
+    in.v_lead_mps = vl;
+    out = fcw.update(in);
+    gap += (vl - 30.0) * 0.02;
+    vl -= 9.0 * 0.02;
+  }
+  EXPECT_NEAR(out.lead_accel_mps2, -9.0, 1e-6);
+  EXPECT_TRUE(out.fcw);
+  EXPECT_NE(out.reason.find("collision in"), std::string::npos) << out.reason;
+  EXPECT_EQ(fcw.warnings(), 1u);
+  // the lead stops braking and drives away: the warning holds 2 s, then clears
+  const double t_end = in.t_s;
+  for (int k = 1; k <= 150; ++k) {
+    in.t_s = t_end + k * 0.02;
+    in.gap_m = 200.0;
+    in.v_lead_mps = 35.0;
+    out = fcw.update(in);
+    if (in.t_s - t_end < 1.9) EXPECT_TRUE(out.fcw) << in.t_s;
+  }
+  EXPECT_FALSE(out.fcw);
+  EXPECT_TRUE(out.reason.empty());
+  EXPECT_EQ(fcw.warnings(), 1u);
+  // disengaged: the driver is driving, no take-over request
+  in.engaged = false;
+  in.gap_m = 5.0;
+  in.v_lead_mps = 0.0;
+  EXPECT_FALSE(fcw.update(in).fcw);
+}
+
+TEST(ForwardCollisionWarning, CutInCloseAheadWithHardBrakingWarns) {
+  ForwardCollisionWarning fcw;
+  FcwInput in;
+  in.engaged = true;
+  in.lead_fresh = true;
+  in.v_ego_mps = 25.0;
+  in.v_lead_mps = 25.0;
+  in.gap_m = 60.0;
+  in.u_barrier_mps2 = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    in.t_s = k * 0.02;
+    EXPECT_FALSE(fcw.update(in).fcw);
+  }
+  // a car 3 m/s slower cuts in at 15 m: the gap drops by 45 m at once, the barrier asks -3
+  in.t_s = 1.0;
+  in.gap_m = 15.0;
+  in.v_lead_mps = 22.0;
+  in.u_barrier_mps2 = -3.0;
+  FcwOutput out = fcw.update(in);
+  EXPECT_TRUE(out.fcw);
+  EXPECT_NE(out.reason.find("cut-in"), std::string::npos) << out.reason;
+  // the same jump with a mild barrier demand (-1 m/s^2, above -2.5) is no cut-in warning
+  ForwardCollisionWarning calm;
+  in.u_barrier_mps2 = 0.0;
+  in.gap_m = 60.0;
+  in.v_lead_mps = 25.0;
+  for (int k = 0; k < 50; ++k) {
+    in.t_s = k * 0.02;
+    calm.update(in);
+  }
+  in.t_s = 1.0;
+  in.gap_m = 40.0;
+  in.v_lead_mps = 25.0;
+  in.u_barrier_mps2 = -1.0;
+  EXPECT_FALSE(calm.update(in).fcw);
 }
 
 int main(int argc, char** argv) {

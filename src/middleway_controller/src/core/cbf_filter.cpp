@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace middleway_controller {
 
@@ -19,11 +20,19 @@ CbfResult CbfFilter::evaluate(double t_now_s, double v_ego_mps, const std::optio
   CbfResult r;
   const double age_s = lead ? t_now_s - lead->t_s : std::numeric_limits<double>::infinity();
   r.lead_stale = !(age_s <= config_.lead_max_age_s);  // also true for NaN
-  if (!lead || !lead->present) {
-    // Fresh "no lead": no constraint. Unknown road ahead: do not accelerate.
-    if (r.lead_stale) r.u_safe_mps2 = 0.0;
-    return r;
+  if (r.lead_stale) {
+    // Unknown road ahead: do not accelerate.
+    r.hold_back = true;
+    if (!lead) {
+      r.hold_back_reason = "no lead message received";
+    } else {
+      char buf[120];
+      std::snprintf(buf, sizeof buf, "lead information %.2f s old (max %.2f s)", age_s, config_.lead_max_age_s);
+      r.hold_back_reason = buf;
+    }
+    r.u_safe_mps2 = 0.0;
   }
+  if (!lead || !lead->present) return r;  // fresh "no lead": no constraint
   double gap_m = lead->gap_m;
   // v_l from the relative speed: the ego speed now stands in for the ego speed at the stamp.
   double v_lead_mps = v_ego_mps + lead->rel_speed_mps;
@@ -43,8 +52,8 @@ CbfResult CbfFilter::evaluate(double t_now_s, double v_ego_mps, const std::optio
   r.v_lead_mps = v_lead_mps;
   r.u_tg_mps2 = timeGapBound(gap_m, v_ego_mps, v_lead_mps);
   if (config_.collision_barrier) r.u_ca_mps2 = collisionBound(gap_m, v_ego_mps, v_lead_mps);
-  r.u_safe_mps2 = std::min(r.u_tg_mps2, r.u_ca_mps2);
-  if (r.lead_stale) r.u_safe_mps2 = std::min(r.u_safe_mps2, 0.0);
+  r.u_barrier_mps2 = std::min(r.u_tg_mps2, r.u_ca_mps2);
+  r.u_safe_mps2 = std::min(r.u_safe_mps2, r.u_barrier_mps2);
   return r;
 }
 

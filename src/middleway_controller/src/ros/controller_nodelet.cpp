@@ -3,6 +3,8 @@
 // reports cycles that did not happen because the ego speed went stale.
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <string>
 
 #include <can_to_ros/AccelCommand.h>
 #include <can_to_ros/LeadVehicle.h>
@@ -17,17 +19,28 @@
 #include "middleway_controller/SpeedSetpoint.h"
 #include "middleway_controller/core/speed_controller.h"
 #include "middleway_controller/ros/conversions.h"
+#include "params_ros.h"
 
 namespace middleway_controller {
+
+// The mode enum and the message's constants are one definition.
+static_assert(static_cast<uint8_t>(Mode::kDisengaged) == MiddlewayState::MODE_DISENGAGED &&
+                  static_cast<uint8_t>(Mode::kNormal) == MiddlewayState::MODE_NORMAL &&
+                  static_cast<uint8_t>(Mode::kVsl) == MiddlewayState::MODE_VSL &&
+                  static_cast<uint8_t>(Mode::kMiddleway) == MiddlewayState::MODE_MIDDLEWAY &&
+                  static_cast<uint8_t>(Mode::kCbf) == MiddlewayState::MODE_CBF,
+              "Mode values are MiddlewayState's MODE_*");
 
 class ControllerNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    SpeedControllerConfig cfg;  // the defaults (core struct), overridden by parameters
+    if (!readStartParams(getName(), pnh, cfg, VisitController{})) return;  // failStart: nothing subscribed
+    apply(cfg);
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ControllerConfig>>(config_mutex_, pnh);
     reconfigure_->setCallback([this](ControllerConfig& c, uint32_t) { configure(c); });
-    const double watchdog_rate_hz = pnh.param("watchdog_rate_hz", 10.0);
 
     pub_cmd_ = nh.advertise<can_to_ros::AccelCommand>("car/cruise/accel_cmd", 10);
     pub_state_ = nh.advertise<MiddlewayState>("middleway/state", 10);
@@ -39,29 +52,28 @@ class ControllerNodelet : public nodelet::Nodelet {
     updater_->setHardwareID("middleway_controller");
     updater_->add("speed controller", this, &ControllerNodelet::diagnose);
     diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
-    watchdog_timer_ = nh.createTimer(ros::Duration(1.0 / watchdog_rate_hz), &ControllerNodelet::onWatchdog, this);
+    watchdog_timer_ = nh.createTimer(ros::Duration(1.0 / cfg.watchdog_rate_hz), &ControllerNodelet::onWatchdog, this);
   }
 
-  void configure(const ControllerConfig& c) {
-    SpeedControllerConfig cfg;
-    cfg.kp = c.kp;
-    cfg.ramp.rate_up_mps2 = c.ramp_up_mps2;
-    cfg.ramp.rate_down_mps2 = c.ramp_down_mps2;
-    cfg.cbf.k = c.cbf_k;
-    cfg.cbf.t_min_s = c.cbf_t_min_s;
-    cfg.cbf.s_min_m = c.cbf_s_min_m;
-    cfg.cbf.collision_barrier = c.collision_barrier;
-    cfg.cbf.k1 = c.cbf_k1;
-    cfg.cbf.k2 = c.cbf_k2;
-    cfg.cbf.lead_max_age_s = c.lead_max_age_s;
-    cfg.cbf.lead_stale_decel_mps2 = c.lead_stale_decel_mps2;
-    cfg.limits.accel_min_mps2 = c.accel_min_mps2;
-    cfg.limits.accel_max_mps2 = c.accel_max_mps2;
-    cfg.limits.jerk_limit_mps3 = c.jerk_limit_mps3;
-    cfg.limits.barrier_bypasses_jerk_limit = c.barrier_bypasses_jerk_limit;
-    std::lock_guard<std::mutex> lock(mutex_);
+  void apply(const SpeedControllerConfig& cfg) {
     controller_.setConfig(cfg);
-    ego_fresh_.setMaxAge(c.max_ego_age_s);
+    ego_fresh_.setMaxAge(cfg.max_ego_age_s);
+  }
+
+  // dynamic_reconfigure: a bad request is refused, the old config kept and the request reverted.
+  void configure(ControllerConfig& c) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SpeedControllerConfig next;
+    std::string why;
+    if (!applyReconfigure(c, controller_.config(), next, why, VisitController{})) {
+      ++reconfigures_refused_;
+      last_refusal_ = why;
+      NODELET_ERROR("reconfigure refused, keeping the previous configuration: %s", why.c_str());
+      if (last_accepted_) c = *last_accepted_;
+      return;
+    }
+    apply(next);
+    last_accepted_ = c;
   }
 
   void onLead(const can_to_ros::LeadVehicle::ConstPtr& msg) {
@@ -109,6 +121,7 @@ class ControllerNodelet : public nodelet::Nodelet {
           cmd = boost::make_shared<can_to_ros::AccelCommand>();
           cmd->header.stamp = sp->header.stamp;  // the time of the inputs it was computed from
           cmd->accel_mps2 = out.u_mps2;
+          cmd->fcw = out.fcw.fcw;  // the car's chime (can_to_ros)
           ++commands_;
         } else {
           ++cycles_without_command_;
@@ -119,6 +132,10 @@ class ControllerNodelet : public nodelet::Nodelet {
       state->rejected_nonfinite = sp->rejected_nonfinite + rejected_nonfinite_;
       last_mode_ = state->mode;
       last_u_ = state->u_mps2;
+      last_fcw_ = state->fcw;
+      last_fcw_reason_ = state->fcw_reason;
+      last_hold_back_ = state->hold_back && state->engaged;
+      last_hold_back_reason_ = state->hold_back_reason;
     }
     if (cmd) pub_cmd_.publish(cmd);
     state->pipeline_latency_s = ros::WallTime::now().toSec() - sp->input_received.toSec();
@@ -186,31 +203,54 @@ class ControllerNodelet : public nodelet::Nodelet {
     s.lead_stale_propagated = out.cbf.lead_used && out.cbf.lead_stale;
     s.gap_m = out.cbf.gap_m;
     s.v_lead_mps = out.cbf.v_lead_mps;
+    s.hold_back = out.cbf.hold_back;
+    s.hold_back_reason = out.cbf.hold_back_reason;
+    s.fcw = out.fcw.fcw;
+    s.fcw_reason = out.fcw.reason;
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     std::lock_guard<std::mutex> lock(mutex_);
     const bool stale = ego_fresh_.stale(ros::Time::now().toSec());
-    stat.summary(stale ? diagnostic_msgs::DiagnosticStatus::ERROR : diagnostic_msgs::DiagnosticStatus::OK,
-                 stale ? "ego speed stale: no command" : "commanding");
+    using diagnostic_msgs::DiagnosticStatus;
+    if (stale) {
+      stat.summary(DiagnosticStatus::ERROR, "ego speed stale: no command");
+    } else if (last_fcw_) {
+      stat.summary(DiagnosticStatus::ERROR, "forward-collision warning: " + last_fcw_reason_);
+    } else if (last_hold_back_) {
+      stat.summary(DiagnosticStatus::WARN, "holding back: " + last_hold_back_reason_);
+    } else {
+      stat.summary(DiagnosticStatus::OK, "commanding");
+    }
     stat.add("mode", modeName(static_cast<Mode>(last_mode_)));
     stat.add("u_mps2", last_u_);
+    stat.add("fcw", last_fcw_);
+    stat.add("fcw_reason", last_fcw_reason_);
+    stat.add("fcw_warnings", controller_.fcw().warnings());
+    stat.add("hold_back", last_hold_back_);
+    stat.add("hold_back_reason", last_hold_back_reason_);
     stat.add("commands_published", commands_);
     stat.add("cycles_without_command", cycles_without_command_);
     stat.add("watchdog_reports", watchdog_reports_);
     stat.add("rejected_nonfinite", rejected_nonfinite_);
+    stat.add("reconfigures_refused", reconfigures_refused_);
+    if (!last_refusal_.empty()) stat.add("last_reconfigure_refused", last_refusal_);
   }
 
   std::mutex mutex_;
   boost::recursive_mutex config_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<ControllerConfig>> reconfigure_;
   SpeedController controller_;
-  InputFreshness ego_fresh_{0.2};
+  InputFreshness ego_fresh_;
   std::optional<LeadMeasurement> lead_;
   SpeedSetpoint::ConstPtr last_setpoint_;
+  std::optional<ControllerConfig> last_accepted_;
   uint8_t last_mode_ = MiddlewayState::MODE_DISENGAGED;
   double last_u_ = 0.0;
+  bool last_fcw_ = false, last_hold_back_ = false;
+  std::string last_fcw_reason_, last_hold_back_reason_, last_refusal_;
   uint64_t rejected_nonfinite_ = 0, commands_ = 0, cycles_without_command_ = 0, watchdog_reports_ = 0;
+  uint64_t reconfigures_refused_ = 0;
   ros::Publisher pub_cmd_, pub_state_;
   ros::Subscriber sub_setpoint_, sub_lead_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -2,6 +2,8 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <string>
 
 #include <can_to_ros/RadarTracks.h>
 #include <can_to_ros/VehicleState.h>
@@ -15,6 +17,7 @@
 #include "middleway_controller/PrevailingSpeed.h"
 #include "middleway_controller/core/prevailing_speed_estimator.h"
 #include "middleway_controller/ros/conversions.h"
+#include "params_ros.h"
 
 namespace middleway_controller {
 
@@ -23,6 +26,9 @@ class EstimatorNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    PrevailingSpeedConfig cfg;  // the defaults (core struct), overridden by parameters
+    if (!readStartParams(getName(), pnh, cfg, VisitEstimator{})) return;  // failStart: nothing subscribed
+    estimator_.setConfig(cfg);
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<EstimatorConfig>>(config_mutex_, pnh);
     reconfigure_->setCallback([this](EstimatorConfig& c, uint32_t) { configure(c); });
 
@@ -38,19 +44,20 @@ class EstimatorNodelet : public nodelet::Nodelet {
     diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
   }
 
-  void configure(const EstimatorConfig& c) {
-    PrevailingSpeedConfig cfg;
-    cfg.window_s = c.window_s;
-    cfg.min_observations = static_cast<std::size_t>(c.min_observations);
-    cfg.min_distinct_tracks = static_cast<std::size_t>(c.min_distinct_tracks);
-    cfg.validity.min_long_dist_m = c.min_long_dist_m;
-    cfg.validity.max_long_dist_m = c.max_long_dist_m;
-    cfg.validity.max_abs_lat_dist_m = c.max_abs_lat_dist_m;
-    cfg.validity.openpilot_score_hold = c.openpilot_score_hold;
-    cfg.validity.score_hold_min = c.score_hold_min;
+  // dynamic_reconfigure: a bad request is refused, the old config kept and the request reverted.
+  void configure(EstimatorConfig& c) {
     std::lock_guard<std::mutex> lock(mutex_);
-    estimator_.setConfig(cfg);
-    max_ego_age_s_ = c.max_ego_age_s;
+    PrevailingSpeedConfig next;
+    std::string why;
+    if (!applyReconfigure(c, estimator_.config(), next, why, VisitEstimator{})) {
+      ++reconfigures_refused_;
+      last_refusal_ = why;
+      NODELET_ERROR("reconfigure refused, keeping the previous configuration: %s", why.c_str());
+      if (last_accepted_) c = *last_accepted_;
+      return;
+    }
+    estimator_.setConfig(next);
+    last_accepted_ = c;
   }
 
   void onVehicleState(const can_to_ros::VehicleState::ConstPtr& msg) {
@@ -64,7 +71,7 @@ class EstimatorNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> lock(mutex_);
       const double t_s = msg->header.stamp.toSec();
       // The ego speed at the radar stamp (interpolated between the ego samples around it).
-      const std::optional<double> v_ego = ego_history_.at(t_s, max_ego_age_s_);
+      const std::optional<double> v_ego = ego_history_.at(t_s, estimator_.config().max_ego_age_s);
       if (!v_ego) {
         ++cycles_without_ego_;
       } else {
@@ -104,6 +111,8 @@ class EstimatorNodelet : public nodelet::Nodelet {
     stat.add("radar_cycles", cycles_);
     stat.add("cycles_without_fresh_ego_speed", cycles_without_ego_);
     stat.add("rejected_nonfinite", rejected);
+    stat.add("reconfigures_refused", reconfigures_refused_);
+    if (!last_refusal_.empty()) stat.add("last_reconfigure_refused", last_refusal_);
   }
 
   std::mutex mutex_;
@@ -111,7 +120,9 @@ class EstimatorNodelet : public nodelet::Nodelet {
   std::unique_ptr<dynamic_reconfigure::Server<EstimatorConfig>> reconfigure_;
   PrevailingSpeedEstimator estimator_;
   PrevailingSpeedEstimate last_{};
-  double max_ego_age_s_ = 0.5;
+  std::optional<EstimatorConfig> last_accepted_;
+  uint64_t reconfigures_refused_ = 0;
+  std::string last_refusal_;
   EgoSpeedHistory ego_history_;
   uint64_t rejected_nonfinite_ = 0, cycles_ = 0, cycles_without_ego_ = 0;
   ros::Publisher pub_;

@@ -2,9 +2,12 @@
 // middleway/speed_setpoint, one per ego-speed message (the controller's cycle).
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <string>
 
 #include <can_to_ros/CruiseState.h>
 #include <can_to_ros/VehicleState.h>
+#include <can_to_ros/core/drive_mode.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <gps2vsl/VslState.h>
@@ -16,17 +19,26 @@
 #include "middleway_controller/PrevailingSpeed.h"
 #include "middleway_controller/SelectorConfig.h"
 #include "middleway_controller/SpeedSetpoint.h"
-#include "middleway_controller/core/speed_controller.h"
+#include "middleway_controller/core/input_freshness.h"
 #include "middleway_controller/core/speed_selector.h"
 #include "middleway_controller/ros/conversions.h"
+#include "params_ros.h"
 
 namespace middleway_controller {
+
+static_assert(static_cast<uint8_t>(can_to_ros::DriveMode::kNormal) == can_to_ros::VehicleState::DRIVE_MODE_NORMAL &&
+                  static_cast<uint8_t>(can_to_ros::DriveMode::kSport) == can_to_ros::VehicleState::DRIVE_MODE_SPORT &&
+                  static_cast<uint8_t>(can_to_ros::DriveMode::kEco) == can_to_ros::VehicleState::DRIVE_MODE_ECO,
+              "DriveMode values are VehicleState's DRIVE_MODE_*");
 
 class SelectorNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    SpeedSelectorConfig cfg;  // the defaults (core struct), overridden by parameters
+    if (!readStartParams(getName(), pnh, cfg, VisitSelector{})) return;  // failStart: nothing subscribed
+    apply(cfg);
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<SelectorConfig>>(config_mutex_, pnh);
     reconfigure_->setCallback([this](SelectorConfig& c, uint32_t) { configure(c); });
 
@@ -43,17 +55,27 @@ class SelectorNodelet : public nodelet::Nodelet {
     diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
   }
 
-  void configure(const SelectorConfig& c) {
-    SpeedSelectorConfig cfg;
-    cfg.offset_sport_mps = c.offset_sport_mps;
-    cfg.offset_normal_mps = c.offset_normal_mps;
-    cfg.offset_eco_mps = c.offset_eco_mps;
-    cfg.v_cap_mps = c.v_cap_mps;
-    std::lock_guard<std::mutex> lock(mutex_);
+  void apply(const SpeedSelectorConfig& cfg) {
     selector_.setConfig(cfg);
-    cruise_fresh_.setMaxAge(c.max_cruise_age_s);
-    radar_fresh_.setMaxAge(c.max_radar_age_s);
-    vsl_fresh_.setMaxAge(c.max_vsl_age_s);
+    cruise_fresh_.setMaxAge(cfg.max_cruise_age_s);
+    radar_fresh_.setMaxAge(cfg.max_radar_age_s);
+    vsl_fresh_.setMaxAge(cfg.max_vsl_age_s);
+  }
+
+  // dynamic_reconfigure: a bad request is refused, the old config kept and the request reverted.
+  void configure(SelectorConfig& c) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SpeedSelectorConfig next;
+    std::string why;
+    if (!applyReconfigure(c, selector_.config(), next, why, VisitSelector{})) {
+      ++reconfigures_refused_;
+      last_refusal_ = why;
+      NODELET_ERROR("reconfigure refused, keeping the previous configuration: %s", why.c_str());
+      if (last_accepted_) c = *last_accepted_;
+      return;
+    }
+    apply(next);
+    last_accepted_ = c;
   }
 
   void onCruise(const can_to_ros::CruiseState::ConstPtr& msg) {
@@ -105,7 +127,10 @@ class SelectorNodelet : public nodelet::Nodelet {
 
       SpeedSelectorInput in;
       in.v_ego_mps = msg->speed_mps;
-      in.drive_mode = static_cast<DriveMode>(msg->drive_mode <= 2 ? msg->drive_mode : 0);
+      // An unknown drive mode value counts as Normal (the middle offset).
+      in.drive_mode = msg->drive_mode <= can_to_ros::VehicleState::DRIVE_MODE_ECO
+                          ? static_cast<can_to_ros::DriveMode>(msg->drive_mode)
+                          : can_to_ros::DriveMode::kNormal;
       // Stale cruise state: we do not know whether the driver still wants us -> disengaged.
       in.engaged = !out->stale_cruise && cruise_->controls_allowed;
       in.v_set_mps = cruise_ ? cruise_->set_speed_mps : 0.0;
@@ -147,6 +172,8 @@ class SelectorNodelet : public nodelet::Nodelet {
     stat.add("stale_radar", static_cast<bool>(last_->stale_radar));
     stat.add("stale_vsl", static_cast<bool>(last_->stale_vsl));
     stat.add("rejected_nonfinite", rejected_nonfinite_);
+    stat.add("reconfigures_refused", reconfigures_refused_);
+    if (!last_refusal_.empty()) stat.add("last_reconfigure_refused", last_refusal_);
   }
 
   std::mutex mutex_;
@@ -158,7 +185,9 @@ class SelectorNodelet : public nodelet::Nodelet {
   gps2vsl::VslState::ConstPtr vsl_;
   PrevailingSpeed::ConstPtr pr_;
   SpeedSetpoint::ConstPtr last_;
-  uint64_t rejected_nonfinite_ = 0;
+  std::optional<SelectorConfig> last_accepted_;
+  uint64_t rejected_nonfinite_ = 0, reconfigures_refused_ = 0;
+  std::string last_refusal_;
   ros::Publisher pub_;
   ros::Subscriber sub_state_, sub_cruise_, sub_vsl_, sub_pr_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -4,6 +4,7 @@
 
 #include <limits>
 #include <optional>
+#include <string>
 
 namespace middleway_controller {
 
@@ -18,10 +19,10 @@ struct CbfConfig {
   bool collision_barrier = true;
   double k1 = 0.5;
   double k2 = 0.5;
-  // Stale lead handling (README.md "Stale lead"): a lead measurement older than
+  // Stale lead handling (README.md "Hold back"): a lead measurement older than
   // lead_max_age_s is propagated to now assuming the lead brakes at lead_stale_decel_mps2,
-  // and u_safe is then capped at 0 (no acceleration on stale information). A stale "no
-  // lead" (or no lead message at all) also caps u_safe at 0.
+  // and u_safe is then capped at 0 (no acceleration on stale information: hold back). A
+  // stale "no lead" (or no lead message at all) also holds back.
   double lead_max_age_s = 0.5;
   double lead_stale_decel_mps2 = 3.5;
 };
@@ -34,9 +35,14 @@ struct LeadMeasurement {
 };
 
 struct CbfResult {
-  double u_safe_mps2 = std::numeric_limits<double>::infinity();  // +Inf: no constraint
+  double u_safe_mps2 = std::numeric_limits<double>::infinity();  // min(u_barrier, hold back); +Inf: none
+  double u_barrier_mps2 = std::numeric_limits<double>::infinity();  // min(u_tg, u_ca): the lead's barriers
   double u_tg_mps2 = std::numeric_limits<double>::infinity();
   double u_ca_mps2 = std::numeric_limits<double>::infinity();
+  // The lead information is stale or was never received: no acceleration (u_safe <= 0). Its
+  // own state, not the barrier acting on a lead (never counted as CBF mode).
+  bool hold_back = false;
+  std::string hold_back_reason;
   bool lead_used = false;    // a lead constrained u (fresh or propagated)
   bool lead_stale = false;
   double gap_m = std::numeric_limits<double>::quiet_NaN();     // as used (propagated when stale)

@@ -8,6 +8,8 @@
 #include <optional>
 #include <vector>
 
+#include <middleway_common/param_check.h>
+
 namespace middleway_controller {
 
 // One radar track as the estimator needs it (can_to_ros/RadarTrack without ROS).
@@ -43,6 +45,10 @@ struct PrevailingSpeedConfig {
   // vehicle defining "traffic". 1 reproduces the deployment.
   std::size_t min_distinct_tracks = 1;
   TrackValidityConfig validity;
+  // ROS layer: a radar cycle without an ego speed sample this close to its stamp is not used.
+  double max_ego_age_s = 0.5;
+
+  middleway::ParamCheck validate() const;
 };
 
 struct PrevailingSpeedEstimate {

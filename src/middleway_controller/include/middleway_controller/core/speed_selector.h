@@ -4,19 +4,29 @@
 #include <cstdint>
 #include <optional>
 
+#include <can_to_ros/core/drive_mode.h>
+#include <middleway_common/param_check.h>
+
 namespace middleway_controller {
 
-// Values match middleway_controller/MiddlewayState MODE_*.
+// The controller's mode: the one definition. Values are middleway_controller/MiddlewayState
+// MODE_* (static_asserted in the ROS layer); modeName() gives the published mode_name.
 enum class Mode : std::uint8_t { kDisengaged = 0, kNormal = 1, kVsl = 2, kMiddleway = 3, kCbf = 4 };
 const char* modeName(Mode mode);
 
-enum class DriveMode : std::uint8_t { kNormal = 0, kSport = 1, kEco = 2 };  // VehicleState values
+using can_to_ros::DriveMode;  // the workspace's one DriveMode (can_to_ros/core/drive_mode.h)
 
 struct SpeedSelectorConfig {
   double offset_sport_mps = 2.0;
   double offset_normal_mps = 4.0;
   double offset_eco_mps = 6.0;
   double v_cap_mps = 32.0;  // absolute cap on any engaged setpoint (deployment: 32 m/s)
+  // ROS layer: inputs older than these are stale (README.md "Watchdog").
+  double max_cruise_age_s = 0.5;  // treated as disengaged, no command
+  double max_radar_age_s = 0.5;   // v_pr none
+  double max_vsl_age_s = 3.0;     // no valid VSL: the driver's set speed
+
+  middleway::ParamCheck validate() const;
 };
 
 struct SpeedSelectorInput {

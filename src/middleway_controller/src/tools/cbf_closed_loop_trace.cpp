@@ -2,7 +2,7 @@
 //   cbf_closed_loop_trace > trace.csv ; scripts/plot_cbf_closed_loop.py trace.csv doc/cbf_closed_loop.png
 #include <cstdio>
 
-#include "../test/point_mass_loop.h"
+#include "../../test/point_mass_loop.h"
 
 using namespace middleway_controller;
 using namespace middleway_controller::point_mass;
