@@ -107,7 +107,6 @@ install(TARGETS middleway_controller_nodelets middleway_latency_benchmark
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch config cfg doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(PROGRAMS benchmark/run_latency_benchmark.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/benchmark)
 catkin_install_python(PROGRAMS scripts/plot_cbf_closed_loop.py scripts/plot_fcw_envelope.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
