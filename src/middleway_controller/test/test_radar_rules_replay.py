@@ -13,11 +13,13 @@ import unittest
 import rospy
 import rostest
 from can_to_ros.msg import AccelCommand
+from gps2vsl.msg import VslState
 from middleway_controller.msg import MiddlewayState
+from middleway_controller.msg import MiddlewayState as M
 
 T0 = 1000.0
 KP = 0.8
-V_LIMIT = 55 * 0.44704
+V_LIMIT = 55 * VslState.MPS_PER_MPH
 V_EGO = 24.0
 RADAR_PERIOD_S = 0.05
 FIRST_DETECTION_S = 2.0
@@ -52,9 +54,9 @@ class RadarRulesReplay(unittest.TestCase):
         for s in self.states:
             if self.t(s) < 0.5:
                 continue
-            if not seq or seq[-1] != s.mode_name:
-                seq.append(s.mode_name)
-        self.assertEqual(seq, ["VSL", "Middleway", "VSL", "Disengaged", "VSL"])
+            if not seq or seq[-1] != s.mode:
+                seq.append(s.mode)
+        self.assertEqual(seq, [M.MODE_VSL, M.MODE_MIDDLEWAY, M.MODE_VSL, M.MODE_DISENGAGED, M.MODE_VSL])
 
     def test_v_pr_needs_100_detections_of_the_one_valid_track(self):
         cycles = [s for s in self.states if not s.stale_ego and 0.5 <= self.t(s) < 20.0]
@@ -64,7 +66,7 @@ class RadarRulesReplay(unittest.TestCase):
             self.assertFalse(s.v_pr_valid)
             self.assertEqual(s.v_pr_mps, 0.0)
             self.assertLess(s.num_observations, 100)
-            self.assertEqual(s.mode_name, "VSL")
+            self.assertEqual(s.mode, MiddlewayState.MODE_VSL)
             self.assertAlmostEqual(s.v_des_mps, V_LIMIT, places=9)
         valid = [s for s in cycles if s.v_pr_valid]
         self.assertEqual(min(s.num_observations for s in valid), 100)
@@ -79,13 +81,13 @@ class RadarRulesReplay(unittest.TestCase):
 
     def test_sport_offset_then_eco_offset(self):
         for s in self.window(7.5, 14.9):
-            self.assertEqual(s.mode_name, "Middleway")
+            self.assertEqual(s.mode, MiddlewayState.MODE_MIDDLEWAY)
             self.assertAlmostEqual(s.v_offset_mps, 2.0)
             self.assertAlmostEqual(s.v_des_mps, 30.0 - 2.0, places=9)
         for s in self.window(9.6, 14.9):  # ramp 24.587 -> 28 at +1.5 m/s^2 done by ~9.3 s
             self.assertAlmostEqual(s.u_mps2, 2.0, places=9)  # 0.8 (28 - 24) = 3.2, clamped
         for s in self.window(15.1, 19.9):
-            self.assertEqual(s.mode_name, "VSL")
+            self.assertEqual(s.mode, MiddlewayState.MODE_VSL)
             self.assertAlmostEqual(s.v_offset_mps, 6.0)
             self.assertAlmostEqual(s.v_des_mps, V_LIMIT, places=9)  # 30 - 6 = 24 < 24.587
         for s in self.window(17.0, 19.9):  # ramp 28 -> 24.587 at -2 m/s^2 done by ~16.7 s

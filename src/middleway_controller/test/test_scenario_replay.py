@@ -15,18 +15,26 @@ import unittest
 import rospy
 import rostest
 from can_to_ros.msg import AccelCommand
+from gps2vsl.msg import VslState
 from middleway_controller.msg import MiddlewayState
+from middleway_controller.msg import MiddlewayState as M
 
 T0 = 1000.0
 KP = 0.8
-V_LIMIT = 50 * 0.44704          # 22.352 m/s
+V_LIMIT = 50 * VslState.MPS_PER_MPH  # 22.352 m/s
 OFFSET_NORMAL = 4.0             # drive mode normal
 K, T_MIN, S_MIN = 0.1, 2.0, 15.0
 END_S = 63.8
 
 
 def clamp(u):
+    """The car's limits (the barrier may use them all)."""
     return max(-3.5, min(2.0, u))
+
+
+def nominal(u):
+    """The nominal (P) command's clamp, the deployment's [-3.0, 1.5]."""
+    return max(-3.0, min(1.5, u))
 
 
 class ScenarioReplay(unittest.TestCase):
@@ -69,10 +77,9 @@ class ScenarioReplay(unittest.TestCase):
     def test_mode_sequence(self):
         seq = []
         for s in self.states:
-            if not seq or seq[-1] != s.mode_name:
-                seq.append(s.mode_name)
-        self.assertEqual(seq, ["Disengaged", "Normal", "VSL", "Middleway", "CBF", "Middleway", "VSL",
-                               "Normal", "Disengaged"])
+            if not seq or seq[-1] != s.mode:
+                seq.append(s.mode)
+        self.assertEqual(seq, [M.MODE_DISENGAGED, M.MODE_NORMAL, M.MODE_VSL, M.MODE_MIDDLEWAY, M.MODE_CBF, M.MODE_MIDDLEWAY, M.MODE_VSL, M.MODE_NORMAL, M.MODE_DISENGAGED])
 
     def test_disengaged_follows_current_speed(self):
         for s in self.window(1.0, 4.5):
@@ -82,7 +89,7 @@ class ScenarioReplay(unittest.TestCase):
 
     def test_normal_mode_tracks_the_set_speed(self):
         for s in self.window(10.5, 14.5):  # ramp from 20 at 5 s reaches 27 by 9.7 s
-            self.assertEqual(s.mode_name, "Normal")
+            self.assertEqual(s.mode, MiddlewayState.MODE_NORMAL)
             self.assertFalse(s.vsl_valid)
             self.assertAlmostEqual(s.v_des_mps, 27.0, places=9)
             self.assertAlmostEqual(s.v_ramp_mps, 27.0, places=9)
@@ -90,7 +97,7 @@ class ScenarioReplay(unittest.TestCase):
 
     def test_vsl_mode_traffic_below_the_limit(self):
         for s in self.window(23.0, 29.5):
-            self.assertEqual(s.mode_name, "VSL")
+            self.assertEqual(s.mode, MiddlewayState.MODE_VSL)
             self.assertTrue(s.vsl_valid and s.v_pr_valid)
             # traffic at 22 and 23 m/s is faster than the ego's 21.35 (21 is not): v_pr ~22.5
             self.assertTrue(22.45 < s.v_pr_mps < 22.7, s.v_pr_mps)
@@ -100,7 +107,7 @@ class ScenarioReplay(unittest.TestCase):
 
     def test_middleway_mode_tracks_prevailing_speed_minus_offset(self):
         for s in self.window(37.5, 41.5):  # samples from the ego transition (to 32 s) have left the window
-            self.assertEqual(s.mode_name, "Middleway")
+            self.assertEqual(s.mode, MiddlewayState.MODE_MIDDLEWAY)
             self.assertAlmostEqual(s.v_pr_mps, 29.0, places=9)   # only the new traffic in the window
             self.assertGreaterEqual(s.num_observations, 100)
             self.assertAlmostEqual(s.v_mid_mps, 29.0 - OFFSET_NORMAL, places=9)
@@ -110,7 +117,7 @@ class ScenarioReplay(unittest.TestCase):
     def test_cbf_mode_commands_the_barrier(self):
         for s in self.window(42.5, 51.5):
             t = s.header.stamp.to_sec() - T0
-            self.assertEqual(s.mode_name, "CBF")
+            self.assertEqual(s.mode, MiddlewayState.MODE_CBF)
             self.assertTrue(s.lead_valid)
             # the latest lead message (20 Hz) at its own stamp: gap = 30 - 1 m/s (t_lead - 42)
             self.assertTrue(-0.5 < s.lead_age_s < 0.5, s.lead_age_s)
@@ -127,7 +134,7 @@ class ScenarioReplay(unittest.TestCase):
             self.assertTrue(s.stale_radar)
             self.assertFalse(s.v_pr_valid)
             self.assertEqual(s.v_pr_mps, 0.0)
-            self.assertEqual(s.mode_name, "VSL")
+            self.assertEqual(s.mode, MiddlewayState.MODE_VSL)
             self.assertAlmostEqual(s.v_des_mps, V_LIMIT, places=9)
         for s in self.window(54.0, 58.5):  # the ramp came down from 25 at 2 m/s^2 by ~53.8 s
             self.assertAlmostEqual(s.u_mps2, KP * (V_LIMIT - 24.0), places=6)
@@ -143,9 +150,9 @@ class ScenarioReplay(unittest.TestCase):
         states = self.window(59.5, 61.9)
         for s in states:
             self.assertTrue(s.stale_vsl)
-            self.assertEqual(s.mode_name, "Normal")
+            self.assertEqual(s.mode, MiddlewayState.MODE_NORMAL)
             self.assertAlmostEqual(s.v_des_mps, 31.0, places=9)
-            self.assertAlmostEqual(s.u_mps2, clamp(KP * (s.v_ramp_mps - s.v_ego_mps)), places=6)
+            self.assertAlmostEqual(s.u_mps2, nominal(KP * (s.v_ramp_mps - s.v_ego_mps)), places=6)
         rate = (states[-1].v_ramp_mps - states[0].v_ramp_mps) / (
             states[-1].header.stamp.to_sec() - states[0].header.stamp.to_sec())
         self.assertAlmostEqual(rate, 1.5, places=6)
@@ -158,7 +165,7 @@ class ScenarioReplay(unittest.TestCase):
         for s in late:
             self.assertTrue(s.stale_ego)
             self.assertFalse(s.command_published)
-            self.assertEqual(s.mode_name, "Disengaged")
+            self.assertEqual(s.mode, MiddlewayState.MODE_DISENGAGED)
 
     def test_every_command_is_the_states_u(self):
         by_stamp = {s.header.stamp: s for s in self.cycle_states if s.command_published}
