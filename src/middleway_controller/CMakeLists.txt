@@ -3,14 +3,18 @@ project(middleway_controller)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# MW_SANITIZE is the workspace's one switch (scripts/test.sh), the same name in every package.
+#catkin_lint: ignore_once global_var_collision
 option(MW_SANITIZE "build only the ROS-free core, its gtests and fuzzers, with ASan/UBSan" OFF)
 
-if(MW_SANITIZE)
-  find_package(catkin REQUIRED COMPONENTS message_generation std_msgs middleway_common can_to_ros)
-else()
-  find_package(catkin REQUIRED COMPONENTS message_generation std_msgs middleway_common roscpp nodelet
-    pluginlib can_to_ros gps2vsl diagnostic_updater dynamic_reconfigure)
+# The sanitizer build needs only what the ROS-free core uses (header-only parts of
+# middleway_common and can_to_ros).
+set(${PROJECT_NAME}_DEPS can_to_ros message_generation middleway_common std_msgs)
+if(NOT MW_SANITIZE)
+  list(APPEND ${PROJECT_NAME}_DEPS diagnostic_updater dynamic_reconfigure gps2vsl nodelet pluginlib roscpp)
 endif()
+list(SORT ${PROJECT_NAME}_DEPS)
+find_package(catkin REQUIRED COMPONENTS ${${PROJECT_NAME}_DEPS})
 
 add_message_files(FILES MiddlewayState.msg PrevailingSpeed.msg SpeedSetpoint.msg)
 generate_messages(DEPENDENCIES std_msgs)
@@ -24,50 +28,51 @@ endif()
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES middleway_controller_core
-  CATKIN_DEPENDS message_runtime std_msgs middleway_common can_to_ros gps2vsl)
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS can_to_ros gps2vsl message_runtime middleway_common std_msgs)
 
 # ---- ROS-free core (src/core): the laws, no roscpp; time as double seconds from message stamps.
 # Only header-only ROS-free parts of other packages: ParamCheck, can_to_ros::DriveMode.
-add_library(middleway_controller_core
-  src/core/prevailing_speed_estimator.cpp
-  src/core/speed_selector.cpp
-  src/core/speed_ramp.cpp
+include_directories(include ${catkin_INCLUDE_DIRS})
+add_library(${PROJECT_NAME}_core
   src/core/cbf_filter.cpp
   src/core/forward_collision_warning.cpp
+  src/core/params.cpp
+  src/core/prevailing_speed_estimator.cpp
   src/core/speed_controller.cpp
-  src/core/params.cpp)
-target_include_directories(middleway_controller_core PUBLIC include
-  ${middleway_common_INCLUDE_DIRS} ${can_to_ros_INCLUDE_DIRS})
-target_compile_options(middleway_controller_core PRIVATE -Wall -Wextra)
+  src/core/speed_ramp.cpp
+  src/core/speed_selector.cpp)
+target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 
 # ---- Tools (src/tools), ROS-free: the parameter tables as JSON, the README's figures and tables.
-add_executable(middleway_controller_print_defaults src/tools/print_defaults.cpp)
-target_link_libraries(middleway_controller_print_defaults middleway_controller_core)
+add_executable(${PROJECT_NAME}_print_defaults src/tools/print_defaults.cpp)
+target_link_libraries(${PROJECT_NAME}_print_defaults ${PROJECT_NAME}_core)
 add_executable(cbf_closed_loop_trace src/tools/cbf_closed_loop_trace.cpp)
-target_link_libraries(cbf_closed_loop_trace middleway_controller_core)
-add_executable(middleway_controller_fcw_envelope src/tools/fcw_envelope.cpp)
-target_link_libraries(middleway_controller_fcw_envelope middleway_controller_core)
+target_link_libraries(cbf_closed_loop_trace ${PROJECT_NAME}_core)
+add_executable(${PROJECT_NAME}_fcw_envelope src/tools/fcw_envelope.cpp)
+target_link_libraries(${PROJECT_NAME}_fcw_envelope ${PROJECT_NAME}_core)
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(middleway_controller_test_laws test/test_core_laws.cpp)
-  target_link_libraries(middleway_controller_test_laws middleway_controller_core)
-  catkin_add_gtest(middleway_controller_test_cbf_closed_loop test/test_cbf_closed_loop.cpp)
-  target_link_libraries(middleway_controller_test_cbf_closed_loop middleway_controller_core)
-  catkin_add_gtest(middleway_controller_test_params test/test_params.cpp)
-  target_link_libraries(middleway_controller_test_params middleway_controller_core)
+  catkin_add_gtest(${PROJECT_NAME}_test_laws test/test_core_laws.cpp)
+  target_link_libraries(${PROJECT_NAME}_test_laws ${PROJECT_NAME}_core)
+  catkin_add_gtest(${PROJECT_NAME}_test_cbf_closed_loop test/test_cbf_closed_loop.cpp)
+  target_link_libraries(${PROJECT_NAME}_test_cbf_closed_loop ${PROJECT_NAME}_core)
+  catkin_add_gtest(${PROJECT_NAME}_test_params test/test_params.cpp)
+  target_link_libraries(${PROJECT_NAME}_test_params ${PROJECT_NAME}_core)
   if(MW_SANITIZE)
-    add_executable(middleway_controller_fuzz_pipeline test/fuzz_pipeline.cpp)
-    target_compile_options(middleway_controller_fuzz_pipeline PRIVATE -fsanitize=fuzzer)
-    target_link_options(middleway_controller_fuzz_pipeline PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(middleway_controller_fuzz_pipeline middleway_controller_core)
-    add_test(NAME middleway_controller_fuzz_pipeline
-      COMMAND middleway_controller_fuzz_pipeline -max_total_time=20 -rss_limit_mb=1024)
+    # A test executable of the sanitizer build (run by ctest, never installed).
+    #catkin_lint: ignore uninstalled_target
+    add_executable(${PROJECT_NAME}_fuzz_pipeline test/fuzz_pipeline.cpp)
+    target_compile_options(${PROJECT_NAME}_fuzz_pipeline PRIVATE -fsanitize=fuzzer)
+    target_link_options(${PROJECT_NAME}_fuzz_pipeline PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${PROJECT_NAME}_fuzz_pipeline ${PROJECT_NAME}_core)
+    add_test(NAME ${PROJECT_NAME}_fuzz_pipeline
+      COMMAND ${PROJECT_NAME}_fuzz_pipeline -max_total_time=20 -rss_limit_mb=1024)
   endif()
 endif()
 
-install(TARGETS middleway_controller_core middleway_controller_print_defaults cbf_closed_loop_trace
-  middleway_controller_fcw_envelope
+install(TARGETS cbf_closed_loop_trace ${PROJECT_NAME}_core ${PROJECT_NAME}_fcw_envelope
+  ${PROJECT_NAME}_print_defaults
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -78,35 +83,33 @@ if(MW_SANITIZE)
 endif()
 
 # ---- ROS layer (src/ros): the three nodelets, their standalone nodes, the latency benchmark.
-add_library(middleway_controller_nodelets
+add_library(${PROJECT_NAME}_nodelets
+  src/ros/controller_nodelet.cpp
   src/ros/estimator_nodelet.cpp
-  src/ros/selector_nodelet.cpp
-  src/ros/controller_nodelet.cpp)
-add_dependencies(middleway_controller_nodelets ${PROJECT_NAME}_gencfg ${${PROJECT_NAME}_EXPORTED_TARGETS}
+  src/ros/selector_nodelet.cpp)
+add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_gencfg ${${PROJECT_NAME}_EXPORTED_TARGETS}
   ${catkin_EXPORTED_TARGETS})
-target_include_directories(middleway_controller_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(middleway_controller_nodelets middleway_controller_core ${catkin_LIBRARIES})
-target_compile_options(middleway_controller_nodelets PRIVATE -Wall -Wextra)
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_compile_options(${PROJECT_NAME}_nodelets PRIVATE -Wall -Wextra)
 
-middleway_add_nodelet_node(estimator_node NODELET_TYPE middleway_controller/EstimatorNodelet
-  LIBRARY middleway_controller_nodelets NODE_NAME prevailing_speed_estimator)
-middleway_add_nodelet_node(selector_node NODELET_TYPE middleway_controller/SelectorNodelet
-  LIBRARY middleway_controller_nodelets NODE_NAME speed_selector)
-middleway_add_nodelet_node(controller_node NODELET_TYPE middleway_controller/ControllerNodelet
-  LIBRARY middleway_controller_nodelets NODE_NAME speed_controller)
+middleway_add_nodelet_node(estimator_node NODELET_TYPE ${PROJECT_NAME}/EstimatorNodelet
+  LIBRARY ${PROJECT_NAME}_nodelets NODE_NAME prevailing_speed_estimator)
+middleway_add_nodelet_node(selector_node NODELET_TYPE ${PROJECT_NAME}/SelectorNodelet
+  LIBRARY ${PROJECT_NAME}_nodelets NODE_NAME speed_selector)
+middleway_add_nodelet_node(controller_node NODELET_TYPE ${PROJECT_NAME}/ControllerNodelet
+  LIBRARY ${PROJECT_NAME}_nodelets NODE_NAME speed_controller)
 
 # Latency benchmark (built, not run by ctest): benchmark/run_latency_benchmark.sh
 add_executable(middleway_latency_benchmark benchmark/latency_benchmark.cpp)
 add_dependencies(middleway_latency_benchmark ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
-target_include_directories(middleway_latency_benchmark PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(middleway_latency_benchmark ${catkin_LIBRARIES})
 
-install(TARGETS middleway_controller_nodelets middleway_latency_benchmark
+install(TARGETS ${PROJECT_NAME}_nodelets middleway_latency_benchmark
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(DIRECTORY launch config cfg doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY cfg config doc launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS scripts/plot_cbf_closed_loop.py scripts/plot_fcw_envelope.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -120,8 +123,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/live_pipeline.test)
   add_rostest(test/param_refusal.test)
   # .cfg and yaml defaults and ranges against the core structs' (print_defaults)
-  add_test(NAME middleway_controller_test_defaults
+  add_test(NAME ${PROJECT_NAME}_test_defaults
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_defaults.py)
-  set_tests_properties(middleway_controller_test_defaults PROPERTIES ENVIRONMENT
-    "PRINT_DEFAULTS=$<TARGET_FILE:middleway_controller_print_defaults>;PYTHONPATH=${CATKIN_DEVEL_PREFIX}/lib/python3/dist-packages:/usr/lib/python3/dist-packages")
+  set_tests_properties(${PROJECT_NAME}_test_defaults PROPERTIES ENVIRONMENT
+    "PRINT_DEFAULTS=$<TARGET_FILE:${PROJECT_NAME}_print_defaults>;PYTHONPATH=${CATKIN_DEVEL_PREFIX}/lib/python3/dist-packages:/usr/lib/python3/dist-packages")
 endif()

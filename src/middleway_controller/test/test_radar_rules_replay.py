@@ -85,7 +85,7 @@ class RadarRulesReplay(unittest.TestCase):
             self.assertAlmostEqual(s.v_offset_mps, 2.0)
             self.assertAlmostEqual(s.v_des_mps, 30.0 - 2.0, places=9)
         for s in self.window(9.6, 14.9):  # ramp 24.587 -> 28 at +1.5 m/s^2 done by ~9.3 s
-            self.assertAlmostEqual(s.u_mps2, 2.0, places=9)  # 0.8 (28 - 24) = 3.2, clamped
+            self.assertAlmostEqual(s.u_mps2, 1.5, places=9)  # 0.8 (28 - 24) = 3.2, nominal clamp 1.5
         for s in self.window(15.1, 19.9):
             self.assertEqual(s.mode, MiddlewayState.MODE_VSL)
             self.assertAlmostEqual(s.v_offset_mps, 6.0)
