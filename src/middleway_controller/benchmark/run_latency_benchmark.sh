@@ -17,7 +17,9 @@ core_pid=$!
 cleanup() { kill "$launch_pid" 2>/dev/null || true; kill "$core_pid" 2>/dev/null || true; wait 2>/dev/null || true; }
 launch_pid=""
 trap cleanup EXIT
-sleep 2
+# wait for the master (a fixed sleep raced roslaunch on a loaded machine: "run_id ... does not match")
+for _ in $(seq 60); do rosparam get /run_id > /dev/null 2>&1 && break; sleep 0.5; done
+rosparam get /run_id > /dev/null 2>&1 || { echo "roscore did not come up: $log_dir/roscore.log"; exit 1; }
 for mode in manager separate; do
   separate=false; [ "$mode" = separate ] && separate=true
   roslaunch middleway_controller middleway.launch separate:=$separate > "$log_dir/launch_$mode.log" 2>&1 &
