@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plots the CSV of tools/cbf_closed_loop_trace: gap, time-gap barrier h and command over time
+"""Plots the CSV of cbf_closed_loop_trace (src/tools): gap, time-gap barrier h and command over time
 for a lead braking from 30 m/s to rest at 75 m (the safe set's edge at 2 s + 15 m).
 
     devel/lib/middleway_controller/cbf_closed_loop_trace > /tmp/cbf.csv
