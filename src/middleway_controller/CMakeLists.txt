@@ -35,7 +35,8 @@ add_library(middleway_controller_core
   src/core/speed_selector.cpp
   src/core/speed_ramp.cpp
   src/core/cbf_filter.cpp
-  src/core/speed_controller.cpp)
+  src/core/speed_controller.cpp
+  src/core/middleway_pipeline.cpp)
 target_include_directories(middleway_controller_core PUBLIC include)
 target_compile_options(middleway_controller_core PRIVATE -Wall -Wextra)
 
@@ -56,4 +57,14 @@ endif()
 
 if(NOT MW_SANITIZE)
   include(cmake/ros_layer.cmake)
+  # Python binding of MiddlewayPipeline: middleway_controller.pipeline, next to the messages
+  # in devel's python path (and installed there).
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  set_target_properties(middleway_controller_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  pybind11_add_module(middleway_controller_pipeline_py src/py/pipeline_module.cpp)
+  target_link_libraries(middleway_controller_pipeline_py PRIVATE middleway_controller_core)
+  set_target_properties(middleway_controller_pipeline_py PROPERTIES OUTPUT_NAME pipeline
+    LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+  install(TARGETS middleway_controller_pipeline_py LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 endif()

@@ -17,6 +17,7 @@
   <depend>diagnostic_updater</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>pluginlib</depend>
+  <build_depend>pybind11-dev</build_depend>
   <exec_depend>rosbag</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>

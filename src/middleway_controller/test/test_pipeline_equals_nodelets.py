@@ -1,0 +1,146 @@
+#!/usr/bin/python3
+"""rostest: MiddlewayPipeline (the Python binding of the ROS-free chain) gives the same modes
+and commands as the nodelet chain (estimator, selector, controller in one manager) on a bag.
+
+The nodelets take messages from several topics whose relative order on the wire is not fixed,
+and read ros::Time::now(); so that both sides see the same sequence, this node plays the
+bag's inputs in lockstep: /clock = the message's header stamp (never backwards), then the
+message, then it waits for the chain's output of that message (/middleway/prevailing_speed for
+a radar cycle, /middleway/state for an ego speed) or a short settle time for inputs without
+output. The same sequence goes through one MiddlewayPipeline. Every cycle state must agree:
+mode, command published, u and v_des within 1e-9, the stale flags. (~bag: the bag.)
+"""
+import math
+import sys
+import threading
+import time
+import unittest
+
+import rosbag
+import rospy
+import rostest
+from can_to_ros.msg import CruiseState, LeadVehicle, RadarTracks, VehicleState
+from gps2vsl.msg import VslState
+from middleway_controller.msg import MiddlewayState, PrevailingSpeed
+from middleway_controller.pipeline import DriveMode, Pipeline, RadarTrack
+from rosgraph_msgs.msg import Clock
+
+TOL = 1e-9
+INPUTS = {"/car/state": VehicleState, "/car/cruise": CruiseState, "/car/lead": LeadVehicle,
+          "/car/radar/tracks": RadarTracks, "/vsl/state": VslState}
+SETTLE_S = 0.001
+
+
+def tracks_of(msg):
+    out = []
+    for x in msg.tracks:
+        o = RadarTrack()
+        o.index, o.valid, o.new_track = x.index, x.valid, x.new_track
+        o.long_dist_m, o.lat_dist_m, o.rel_speed_mps, o.score = x.long_dist_m, x.lat_dist_m, x.rel_speed_mps, x.score
+        out.append(o)
+    return out
+
+
+def same(a, b):
+    return (math.isnan(a) and math.isnan(b)) or abs(a - b) <= TOL or a == b
+
+
+class PipelineEqualsNodelets(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("pipeline_equals_nodelets")
+        cls.cond = threading.Condition()
+        cls.live_states, cls.live_pr, cls.watchdog_states = {}, set(), 0
+
+        def on_state(m):
+            with cls.cond:
+                if math.isnan(m.pipeline_latency_s):
+                    cls.watchdog_states += 1
+                else:
+                    cls.live_states[m.header.stamp] = m
+                cls.cond.notify_all()
+
+        def on_pr(m):
+            with cls.cond:
+                cls.live_pr.add(m.header.stamp)
+                cls.cond.notify_all()
+        rospy.Subscriber("/middleway/state", MiddlewayState, on_state, queue_size=10000)
+        rospy.Subscriber("/middleway/prevailing_speed", PrevailingSpeed, on_pr, queue_size=10000)
+        clock = rospy.Publisher("/clock", Clock, queue_size=100)
+        pubs = {t: rospy.Publisher(t, c, queue_size=100) for t, c in INPUTS.items()}
+        deadline = time.time() + 60.0
+        while time.time() < deadline and (pubs["/car/state"].get_num_connections() < 2 or
+                                          min(p.get_num_connections() for p in pubs.values()) < 1 or
+                                          clock.get_num_connections() < 1):
+            time.sleep(0.1)
+        time.sleep(1.0)
+
+        pipeline = Pipeline()
+        cls.mine = {}
+        cls.pipeline_watchdog_states = 0
+        cls.timeouts = 0
+        now = None
+        with rosbag.Bag(rospy.get_param("~bag")) as bag:
+            for topic, msg, _ in bag.read_messages(topics=list(INPUTS)):
+                stamp = msg.header.stamp
+                ts = stamp.to_sec()
+                if now is None or stamp > now:
+                    now = stamp
+                    clock.publish(Clock(clock=now))
+                    time.sleep(SETTLE_S)
+                    if pipeline.watchdog(now.to_sec()) is not None:
+                        cls.pipeline_watchdog_states += 1
+                pubs[topic].publish(msg)
+                if topic == "/car/state":
+                    s = pipeline.add_vehicle_state(ts, msg.speed_mps, DriveMode(msg.drive_mode if msg.drive_mode <= 2 else 0),
+                                                   now.to_sec())
+                    if s is not None:
+                        cls.mine[stamp] = s
+                        cls.wait(lambda: stamp in cls.live_states)
+                elif topic == "/car/radar/tracks":
+                    pipeline.add_radar_cycle(ts, tracks_of(msg))
+                    cls.wait(lambda: stamp in cls.live_pr)
+                elif topic == "/car/cruise":
+                    pipeline.add_cruise(ts, msg.controls_allowed, msg.set_speed_mps)
+                elif topic == "/car/lead":
+                    pipeline.add_lead(ts, msg.valid, msg.distance_m, msg.rel_speed_mps)
+                elif topic == "/vsl/state":
+                    pipeline.add_vsl(ts, msg.valid, msg.in_corridor, msg.posted_limit_mps)
+                time.sleep(SETTLE_S)
+        time.sleep(0.5)
+
+    @classmethod
+    def wait(cls, pred):
+        with cls.cond:
+            if not cls.cond.wait_for(pred, timeout=2.0):
+                cls.timeouts += 1
+
+    def test_every_cycle_agrees(self):
+        self.assertGreater(len(self.mine), 1000, "too few ego cycles in the bag")
+        self.assertEqual(self.timeouts, 0, "outputs of the nodelet chain that never came")
+        self.assertEqual(set(self.mine), set(self.live_states), "cycles on one side only")
+        bad = []
+        for stamp, s in self.mine.items():
+            r = self.live_states[stamp]
+            checks = {"mode": int(s.mode) == r.mode,
+                      "command_published": s.command_published == r.command_published,
+                      "u": (not r.command_published) or same(s.u_mps2, r.u_mps2),
+                      "v_des": same(s.v_des_mps, r.v_des_mps),
+                      "v_pr": same(s.v_pr_mps, r.v_pr_mps),
+                      "v_ramp": same(s.v_ramp_mps, r.v_ramp_mps),
+                      "u_safe": same(s.u_safe_mps2, r.u_safe_mps2),
+                      "stale": (s.stale_ego, s.stale_cruise, s.stale_radar, s.stale_vsl, s.stale_lead) ==
+                               (r.stale_ego, r.stale_cruise, r.stale_radar, r.stale_vsl, r.stale_lead)}
+            failed = [k for k, ok in checks.items() if not ok]
+            if failed:
+                bad.append("t=%.3f %s: pipeline mode %d u %.12g v_des %.12g / nodelets mode %d u %.12g v_des %.12g" % (
+                    stamp.to_sec(), ",".join(failed), int(s.mode), s.u_mps2, s.v_des_mps, r.mode, r.u_mps2, r.v_des_mps))
+        modes = sorted({int(s.mode) for s in self.mine.values()})
+        print("pipeline vs nodelets: %d cycles, %d disagree, modes %s, watchdog states live %d / pipeline %d" % (
+            len(self.mine), len(bad), modes, self.watchdog_states, self.pipeline_watchdog_states), file=sys.stderr)
+        self.assertEqual(bad[:10], [])
+        self.assertGreater(len(modes), 2, "the bag should exercise several modes")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("middleway_controller", "pipeline_equals_nodelets", PipelineEqualsNodelets, sys.argv)
