@@ -1,0 +1,155 @@
+"""Writes the SUMO network (plain XML -> netconvert), the demand and the detectors/gantry
+signs of a corridor window. Everything from the corridor module's tables and rules."""
+import os
+import subprocess
+from xml.sax.saxutils import quoteattr
+
+from . import corridor as C
+from .env import sumo_binary
+
+RAMP_LENGTH_M = 300.0
+ACCEL_LANE_M = 250.0
+LANE_SPEED_MPS = 70 * C.MPS_PER_MPH   # the corridor's unrestricted limit (70 mph)
+RAMP_SPEED_MPS = 20.0
+# Human drivers: SUMO's IDM with a spread of desired speeds (ASSUMED, not calibrated).
+HUMAN_VTYPE = ('<vType id="human" vClass="passenger" carFollowModel="IDM" accel="1.5" decel="3.0" '
+               'emergencyDecel="9.0" tau="1.2" minGap="2.5" length="4.8" speedFactor="normc(1.0,0.1,0.75,1.25)" '
+               'lcStrategic="1.0" lcCooperative="1.0" color="0.7,0.7,0.7"/>')
+CONTROLLED_VTYPE = ('<vType id="middleway" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
+                    'emergencyDecel="9.0" speedFactor="1.0" color="0.6,0.2,0.8"/>')  # RAV4 length
+
+
+def _attrs(**kw):
+    return " ".join("%s=%s" % (k, quoteattr(str(v))) for k, v in kw.items())
+
+
+class Network:
+    """A window [mm_lo, mm_hi] of the corridor over [t0, t1) (unix s)."""
+
+    def __init__(self, rds, gantry_table, mm_hi, mm_lo, t0, t1):
+        self.rds, self.mm_hi, self.mm_lo, self.t0, self.t1 = rds, mm_hi, mm_lo, t0, t1
+        self.gantry_table = gantry_table
+        self.stations = [mm for mm in rds.stations_mm if mm_lo <= mm <= mm_hi]
+        if len(self.stations) < 2:
+            raise C.DataError("fewer than 2 RDS stations between MM %.2f and %.2f" % (mm_lo, mm_hi))
+        self.ramps, self.station_flows = C.derive_ramps(rds, t0, t1, self.stations)
+        self.x0 = C.mm_to_x(mm_hi)
+
+    def x(self, mm):
+        return C.mm_to_x(mm) - self.x0
+
+    def write(self, out_dir, penetration, controlled_first=False):
+        os.makedirs(out_dir, exist_ok=True)
+        nodes, edges = [], []
+        # main-line points in the direction of travel: start, stations, ramps, end
+        points = [("start", self.mm_hi)] + [("st%.2f" % mm, mm) for mm in sorted(self.stations, reverse=True)
+                                             if self.mm_lo < mm < self.mm_hi]
+        points += [("%s%.3f" % (r.kind, r.mm), r.mm) for r in self.ramps] + [("end", self.mm_lo)]
+        points.sort(key=lambda p: -p[1])
+        self.main_edges = []
+        self.station_edge = {}
+        prev = None
+        k = 0
+        for j, (name, mm) in enumerate(points):
+            x = self.x(mm)
+            nodes.append('<node %s/>' % _attrs(id=name, x="%.2f" % x, y=0, type="priority"))
+            if name.startswith("on"):
+                # acceleration lane: 5 lanes for ACCEL_LANE_M after the merge (or 60 % of the way
+                # to the next point when that is closer)
+                acc_m = min(ACCEL_LANE_M, 0.6 * (self.x(points[j + 1][1]) - x))
+                nodes.append('<node %s/>' % _attrs(id=name + "_acc", x="%.2f" % (x + acc_m), y=0,
+                                                   type="priority"))
+                nodes.append('<node %s/>' % _attrs(id=name + "_src", x="%.2f" % (x - RAMP_LENGTH_M), y=-60))
+            if name.startswith("off"):
+                nodes.append('<node %s/>' % _attrs(id=name + "_dst", x="%.2f" % (x + RAMP_LENGTH_M), y=-60))
+            if prev is not None:
+                eid = "m%d" % k
+                k += 1
+                edges.append('<edge %s/>' % _attrs(id=eid, **{"from": prev}, to=name, numLanes=C.LANES,
+                                                   speed="%.3f" % LANE_SPEED_MPS))
+                self.main_edges.append(eid)
+                if prev.startswith("st") or prev == "start":
+                    self.station_edge[float(prev[2:]) if prev != "start" else self.mm_hi] = eid
+            if name.startswith("on"):
+                edges.append('<edge %s/>' % _attrs(id=name, **{"from": name + "_src"}, to=name, numLanes=1,
+                                                   speed=RAMP_SPEED_MPS))
+                eid = "m%d" % k
+                k += 1
+                edges.append('<edge %s/>' % _attrs(id=eid, **{"from": name}, to=name + "_acc", numLanes=C.LANES + 1,
+                                                   speed="%.3f" % LANE_SPEED_MPS))
+                self.main_edges.append(eid)
+                prev = name + "_acc"
+                continue
+            if name.startswith("off"):
+                edges.append('<edge %s/>' % _attrs(id=name, **{"from": name}, to=name + "_dst", numLanes=1,
+                                                   speed=RAMP_SPEED_MPS))
+            prev = name
+        # stations exactly at a ramp node have no edge of their own: the next main edge
+        for mm in self.stations:
+            if mm not in self.station_edge:
+                self.station_edge[mm] = None
+        nod, edg, net = (os.path.join(out_dir, f) for f in ("corridor.nod.xml", "corridor.edg.xml", "corridor.net.xml"))
+        with open(nod, "w") as f:
+            f.write("<nodes>\n  " + "\n  ".join(nodes) + "\n</nodes>\n")
+        with open(edg, "w") as f:
+            f.write("<edges>\n  " + "\n  ".join(edges) + "\n</edges>\n")
+        r = subprocess.run([sumo_binary("netconvert"), "-n", nod, "-e", edg, "-o", net, "--no-turnarounds", "true",
+                            "--offset.disable-normalization", "true", "--no-warnings", "true"],
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            raise RuntimeError("netconvert failed: " + r.stderr.strip()[-500:])
+        self.net_file = net
+        self.routes_file = self._write_demand(out_dir, penetration)
+        self.add_file = self._write_additional(out_dir)
+        return self
+
+    def _write_demand(self, out_dir, penetration):
+        """Flows per origin and destination and 5 min interval (corridor module's ramp rule)."""
+        top = max(self.stations)
+        origins = [("m0", self.mm_hi + 1.0, self.station_flows[top])]
+        origins += [(r.kind + "%.3f" % r.mm, r.mm, r.flows_veh_h) for r in self.ramps if r.kind == "on"]
+        offs = sorted([r for r in self.ramps if r.kind == "off"], key=lambda r: -r.mm)
+        lines = [HUMAN_VTYPE, CONTROLLED_VTYPE,
+                 '<vTypeDistribution id="mix">',
+                 '  <vType id="human_d" vClass="passenger" carFollowModel="IDM" accel="1.5" decel="3.0" '
+                 'emergencyDecel="9.0" tau="1.2" minGap="2.5" length="4.8" speedFactor="normc(1.0,0.1,0.75,1.25)" '
+                 'probability="%.6f" color="0.7,0.7,0.7"/>' % (1.0 - penetration),
+                 '  <vType id="middleway_d" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
+                 'emergencyDecel="9.0" speedFactor="1.0" probability="%.6f" color="0.6,0.2,0.8"/>' % penetration,
+                 '</vTypeDistribution>']
+        flows = []
+        for oid, omm, q in origins:
+            dests, survive = [], 1.0
+            for r in offs:
+                if r.mm < omm:
+                    dests.append(("off%.3f" % r.mm, survive * r.share))
+                    survive *= 1.0 - r.share
+            dests.append((self.main_edges[-1], survive))
+            for i, qi in enumerate(q):
+                b = i * C.DEMAND_INTERVAL_S
+                e = min((i + 1) * C.DEMAND_INTERVAL_S, self.t1 - self.t0)
+                for did, share in dests:
+                    vph = qi * share
+                    if vph < 1.0 or e <= b:
+                        continue
+                    flows.append((b, '<flow %s/>' % _attrs(id="f_%s_%s_%d" % (oid, did, i), type="mix", begin=b, end=e,
+                                                           **{"from": oid}, to=did, vehsPerHour="%.1f" % vph,
+                                                           departLane="best", departSpeed="max")))
+        flows.sort(key=lambda f: f[0])
+        path = os.path.join(out_dir, "corridor.rou.xml")
+        with open(path, "w") as f:
+            f.write("<routes>\n  " + "\n  ".join(lines + [x for _, x in flows]) + "\n</routes>\n")
+        return path
+
+    def _write_additional(self, out_dir):
+        path = os.path.join(out_dir, "corridor.add.xml")
+        with open(path, "w") as f:
+            f.write("<additional>\n")
+            for g, mm in self.gantries():
+                f.write('  <poi %s/>\n' % _attrs(id="gantry%d" % g, x="%.2f" % self.x(mm), y=12, type="VSL",
+                                                  color="0,1,0", layer=10))
+            f.write("</additional>\n")
+        return path
+
+    def gantries(self):
+        return [(g, mm) for g, mm in self.gantry_table if self.mm_lo <= mm <= self.mm_hi]

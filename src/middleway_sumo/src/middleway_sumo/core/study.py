@@ -1,0 +1,144 @@
+"""The penetration sweep: one run per (day, p, style, seed), each a Ray task (or in process),
+rows appended to DIR/results.csv as runs end; a rerun skips the rows already there."""
+import csv
+import math
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+
+from . import corridor as C
+from .simulation import STYLES, RunConfig, run
+
+KEY = ("day", "penetration", "style", "seed")
+COLUMNS = ["day", "penetration", "style", "seed", "duration_s", "controlled_vehicle_s", "share_mode_normal",
+           "share_mode_vsl", "share_mode_middleway", "share_mode_cbf", "share_paper_below", "share_paper_at",
+           "share_paper_above", "vsl_compliance_controlled", "vsl_compliance_all", "mean_speed_mps",
+           "mean_travel_time_s", "out_per_hour", "min_gap_m", "min_time_headway_s", "collisions", "teleports",
+           "hard_brakes_behind_controlled", "speed_std_mps", "speed_std_upstream_mps", "speed_std_downstream_mps",
+           "error"]
+
+
+def derive_schedule(tool, rds_path, gantries, out, t0_offset_s, duration_s):
+    r = subprocess.run([tool, "--rds", rds_path, "--gantries", gantries, "--out", out,
+                        "--start-offset", "%.1f" % t0_offset_s, "--duration", "%.1f" % duration_s],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise C.DataError("derive_vsl_schedule: " + r.stderr.strip().splitlines()[-1])
+    return out
+
+
+def run_task(spec):
+    """One run; never raises: a failure is a row with its error."""
+    row = {"day": spec["day"], "penetration": spec["penetration"], "style": spec["style"], "seed": spec["seed"]}
+    try:
+        with tempfile.TemporaryDirectory(prefix="mw_sumo_") as work:
+            if spec.get("fail"):
+                raise RuntimeError(spec["fail"])
+            cfg = RunConfig(rds=spec["rds"], gantries=spec["gantries"], schedule=spec["schedule"],
+                            penetration=spec["penetration"], style=spec["style"], seed=spec["seed"], work_dir=work,
+                            start_unix=spec["start_unix"], duration_s=spec["duration_s"],
+                            mm_hi=spec["mm_hi"], mm_lo=spec["mm_lo"])
+            out = run(cfg)
+            out.pop("_cost", None)
+            row.update(out)
+    except Exception as e:  # recorded, the sweep goes on
+        row["error"] = ("%s: %s" % (type(e).__name__, e)).replace("\n", " ")[:500]
+        traceback.print_exc(file=sys.stderr)
+    return row
+
+
+def key_of(row):
+    return (row["day"], "%.6g" % float(row["penetration"]), row["style"], str(int(float(row["seed"]))))
+
+
+def load_done(path):
+    if not os.path.exists(path):
+        return {}
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {key_of(r): r for r in rows if not r.get("error")}
+
+
+def append_row(path, row):
+    new = not os.path.exists(path)
+    with open(path, "a", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
+        if new:
+            w.writeheader()
+        w.writerow({k: ("%.10g" % v if isinstance(v, float) else v) for k, v in row.items() if k in COLUMNS})
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def progress(done, running, left, failed):
+    n = done + running + left
+    width = 30
+    filled = int(width * done / max(1, n))
+    sys.stderr.write("\r[%s%s] %d done (%d failed), %d running, %d left " % (
+        "#" * filled, "." * (width - filled), done, failed, running, left))
+    sys.stderr.flush()
+
+
+def check_ray_address(addr):
+    if addr == "auto":
+        return
+    host, _, port = addr.rpartition(":")
+    if not host or not port.isdigit():
+        raise ValueError("--ray-address %r: expected HOST:PORT" % addr)
+    try:
+        socket.create_connection((host, int(port)), timeout=3.0).close()
+    except OSError as e:
+        raise ConnectionError("Ray address %s unreachable: %s" % (addr, e))
+
+
+def sweep(specs, results_csv, workers=0, ray_address=None):
+    """Runs the specs not yet in results_csv. workers=0: serially in this process."""
+    done = load_done(results_csv)
+    todo = [s for s in specs if key_of(s) not in done]
+    skipped = len(specs) - len(todo)
+    if skipped:
+        sys.stderr.write("%d runs already in %s: skipped\n" % (skipped, results_csv))
+    failed = 0
+    finished = 0
+    if workers == 0 and ray_address is None:
+        for i, s in enumerate(todo):
+            progress(finished, 1, len(todo) - finished - 1, failed)
+            row = run_task(s)
+            failed += bool(row.get("error"))
+            append_row(results_csv, row)
+            finished += 1
+        progress(finished, 0, 0, failed)
+        sys.stderr.write("\n")
+        return failed
+    import ray
+    if ray_address:
+        ray.init(address=ray_address, include_dashboard=False, log_to_driver=False)
+    else:
+        ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False,
+                 runtime_env={"env_vars": {"PYTHONPATH": os.environ.get("PYTHONPATH", "")}})
+    try:
+        remote = ray.remote(num_cpus=1, max_retries=0)(run_task)
+        pending = {remote.remote(s): s for s in todo}
+        while pending:
+            running = min(len(pending), int(ray.available_resources().get("CPU", 0)) or len(pending))
+            progress(finished, min(len(pending), workers or running), len(pending) - min(len(pending), workers or running), failed)
+            ready, _ = ray.wait(list(pending), num_returns=1, timeout=5.0)
+            for ref in ready:
+                s = pending.pop(ref)
+                try:
+                    row = ray.get(ref)
+                except Exception as e:  # the worker died
+                    row = dict((k, s[k]) for k in KEY)
+                    row["error"] = ("%s: %s" % (type(e).__name__, e)).replace("\n", " ")[:500]
+                failed += bool(row.get("error"))
+                append_row(results_csv, row)
+                finished += 1
+        progress(finished, 0, 0, failed)
+        sys.stderr.write("\n")
+    finally:
+        ray.shutdown()
+    return failed

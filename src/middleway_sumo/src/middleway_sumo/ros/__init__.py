@@ -1,0 +1,1 @@
+"""ROS-side helpers: where the workspace's data and tools are (package paths)."""
