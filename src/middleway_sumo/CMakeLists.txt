@@ -7,7 +7,7 @@ find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
 
-catkin_install_python(PROGRAMS tools/study
+catkin_install_python(PROGRAMS tools/study tools/station_fit tools/benchmark
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

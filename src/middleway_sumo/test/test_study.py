@@ -1,0 +1,95 @@
+"""middleway_sumo end to end on a short network (MM 61.0 -> 59.0, 3.2 km, 07:00 + 120 s of the
+real 2024-07-08 morning): no collision at p = 0, 0.1, 1; at p = 1 the controlled vehicles
+keep to the posted limit; the same sweep on 2 Ray workers and serially gives the same table;
+bad arguments exit 2 with a message; a failing run is recorded and the sweep goes on."""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
+RDS = os.path.join(ROOT, "src", "vsl_viz", "data", "rds", "2024-07-08.csv")
+STUDY = os.path.join(HERE, "..", "tools", "study")
+WINDOW = ["--rds", RDS, "--start", "07:00", "--duration", "120", "--mm-hi", "61.0", "--mm-lo", "59.0"]
+
+
+def study(*args):
+    return subprocess.run([sys.executable, STUDY] + list(args), capture_output=True, text=True, timeout=600)
+
+
+def rows(out):
+    with open(os.path.join(out, "results.csv"), newline="") as f:
+        return sorted(csv.DictReader(f), key=lambda r: (r["penetration"], r["style"], r["seed"]))
+
+
+class Study(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="mw_sumo_test_")
+        cls.serial = os.path.join(cls.tmp, "serial")
+        cls.ray = os.path.join(cls.tmp, "ray")
+        cls.r_serial = study(*WINDOW, "--penetration", "0,0.1,1", "--style", "normal", "--seeds", "1",
+                             "--out", cls.serial, "--workers", "0")
+        cls.r_ray = study(*WINDOW, "--penetration", "0,0.1,1", "--style", "normal", "--seeds", "1",
+                          "--out", cls.ray, "--workers", "2", "--inject-failure")
+
+    def test_runs_and_no_collision(self):
+        self.assertEqual(self.r_serial.returncode, 0, self.r_serial.stderr[-2000:])
+        rs = rows(self.serial)
+        self.assertEqual([float(r["penetration"]) for r in rs], [0.0, 0.1, 1.0])
+        for r in rs:
+            self.assertEqual(r["error"], "")
+            self.assertEqual(int(r["collisions"]), 0, r)
+            # traffic flowed through (the road starts empty: in 120 s only the first vehicles arrive)
+            self.assertGreater(float(r["out_per_hour"]), 100.0, r)
+
+    def test_full_penetration_keeps_to_the_limit(self):
+        # At p = 1 every vehicle runs the law v_des = min(max(v_pr - offset, v_vsl), v_set):
+        # the vehicles ahead are controlled too, so v_pr - offset can stay above v_vsl only
+        # while faster (uncontrolled-speed) traffic is in view: almost all vehicle-time at or
+        # below the limit (+0.5 m/s; the rest is vehicles inserted at the lane speed and braking
+        # down to the limit after they appear); at p = 0.1 the humans around set v_pr.
+        rs = {float(r["penetration"]): r for r in rows(self.serial)}
+        full, tenth = rs[1.0], rs[0.1]
+        self.assertGreaterEqual(float(full["vsl_compliance_controlled"]), 0.85, full)
+        self.assertGreater(float(full["vsl_compliance_all"]), float(rs[0.0]["vsl_compliance_all"]))
+        self.assertLess(float(full["share_mode_middleway"]), float(tenth["share_mode_middleway"]))
+
+    def test_ray_equals_serial_and_failure_recorded(self):
+        self.assertEqual(self.r_ray.returncode, 1, self.r_ray.stderr[-2000:])  # one injected failure
+        ray_rows = rows(self.ray)
+        failed = [r for r in ray_rows if r["error"]]
+        self.assertEqual(len(failed), 1)
+        self.assertIn("injected failure", failed[0]["error"])
+        ok = [r for r in ray_rows if not r["error"]]
+        serial = [r for r in rows(self.serial) if (r["penetration"], r["style"], r["seed"]) in
+                  {(o["penetration"], o["style"], o["seed"]) for o in ok}]
+        self.assertEqual(len(ok), 2)
+        self.assertEqual(ok, serial)
+
+    def test_rerun_skips_done_runs(self):
+        r = study(*WINDOW, "--penetration", "0,0.1,1", "--style", "normal", "--seeds", "1",
+                  "--out", self.serial, "--workers", "0")
+        self.assertEqual(r.returncode, 0, r.stderr[-1000:])
+        self.assertIn("3 runs already in", r.stderr)
+        self.assertEqual(len(rows(self.serial)), 3)
+
+    def test_bad_arguments(self):
+        out = os.path.join(self.tmp, "bad")
+        cases = [(["--penetration", "1.5"], "outside [0, 1]"),
+                 (["--penetration", "0", "--style", "fast"], "unknown fast"),
+                 (["--penetration", "0", "--rds", "/nonexistent.csv"], "no such file"),
+                 (["--penetration", "0", "--ray-address", "127.0.0.1:9"], "unreachable")]
+        for extra, msg in cases:
+            args = WINDOW + ["--out", out] + extra
+            r = study(*args)
+            self.assertEqual(r.returncode, 2, (extra, r.stderr))
+            self.assertIn(msg, r.stderr, extra)
+            self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
