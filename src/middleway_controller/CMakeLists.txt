@@ -62,9 +62,10 @@ if(NOT MW_SANITIZE)
   find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
   set_target_properties(middleway_controller_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  pybind11_add_module(middleway_controller_pipeline_py src/py/pipeline_module.cpp)
-  target_link_libraries(middleway_controller_pipeline_py PRIVATE middleway_controller_core)
-  set_target_properties(middleway_controller_pipeline_py PROPERTIES OUTPUT_NAME pipeline
+  add_library(middleway_controller_pipeline_py MODULE src/py/pipeline_module.cpp)
+  target_link_libraries(middleway_controller_pipeline_py PRIVATE middleway_controller_core pybind11::module)
+  set_target_properties(middleway_controller_pipeline_py PROPERTIES OUTPUT_NAME pipeline PREFIX ""
+    SUFFIX ".${Python3_SOABI}${CMAKE_SHARED_MODULE_SUFFIX}" CXX_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
   install(TARGETS middleway_controller_pipeline_py LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 endif()

@@ -20,6 +20,7 @@
   <build_depend>pybind11-dev</build_depend>
   <exec_depend>rosbag</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>middleway_common</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>rosunit</test_depend>
   <export>

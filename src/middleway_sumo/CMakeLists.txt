@@ -7,9 +7,12 @@ find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
 
-catkin_install_python(PROGRAMS tools/study tools/station_fit tools/benchmark
+catkin_install_python(PROGRAMS tools/study tools/station_fit tools/benchmark tools/string_scenario
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+# End-to-end tests on a short window (test/test_study.py; ~90 s on 2 cores).
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_nosetests(test/test_study.py TIMEOUT 240)
+  add_test(NAME ${PROJECT_NAME}_test_study
+    COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_study.py)
+  set_tests_properties(${PROJECT_NAME}_test_study PROPERTIES TIMEOUT 400)
 endif()

@@ -11,6 +11,7 @@
   <exec_depend>middleway_controller</exec_depend>
   <exec_depend>middleway_sim</exec_depend>
   <exec_depend>gps2vsl</exec_depend>
+  <exec_depend>vsl_viz</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
 </package>

@@ -9,9 +9,10 @@ import sys
 import tempfile
 import unittest
 
+from middleway_sumo.ros import paths
+
 HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
-RDS = os.path.join(ROOT, "src", "vsl_viz", "data", "rds", "2024-07-08.csv")
+RDS = paths.rds_csv("2024-07-08")
 STUDY = os.path.join(HERE, "..", "tools", "study")
 WINDOW = ["--rds", RDS, "--start", "07:00", "--duration", "120", "--mm-hi", "61.0", "--mm-lo", "59.0"]
 

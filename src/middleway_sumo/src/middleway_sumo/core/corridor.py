@@ -16,8 +16,10 @@ import csv
 import math
 from dataclasses import dataclass, field
 
-METERS_PER_MILE = 1609.344  # middleway_common/units.h kMetersPerMile
-MPS_PER_MPH = 0.44704       # middleway_common/units.h kMpsPerMph
+from gps2vsl.msg import VslState  # the constants' one Python definition (= middleway_common/units.h)
+
+METERS_PER_MILE = VslState.METERS_PER_MILE
+MPS_PER_MPH = VslState.MPS_PER_MPH
 MM_START = 70.1
 MM_END = 53.3
 LANES = 4

@@ -21,6 +21,7 @@ SET_SPEED_MPS = 32.0           # ASSUMED driver set speed (the deployment's cap)
 PAPER_RULE_TOL_MPS = 0.5       # paper's figure rule: |v - v_vsl| <= tol is "at" the limit
 HARD_BRAKE_MPS2 = -3.0
 STATION_HALF_WIDTH_M = 50.0    # simulated station speed: vehicles within +-50 m of the station
+MIN_GAP_M = 2.5                # the controlled vType's minGap (network.CONTROLLED_VTYPE)
 
 
 @dataclass
@@ -166,32 +167,14 @@ def run(cfg: RunConfig, trace=None):
                         continue
                     x, y = s[tc.VAR_POSITION]
                     v = s[tc.VAR_SPEED]
-                    i0 = bisect.bisect_right(main_x, x)
-                    i1 = bisect.bisect_right(main_x, x + 160.0)
-                    others = [(o[1], o[0], o[2], o[3], o[4]) for o in main[i0:i1] if o[1] != vid]
-                    lead = traci.vehicle.getLeader(vid, LEAD_MAX_RANGE_M)
-                    p0 = time.perf_counter()
-                    p.add_cruise(stamp, True, SET_SPEED_MPS)
                     gantry = None
                     for gx, g in g_x:
                         if gx <= x:
                             gantry = g
                     limit_mph = posted_mph(sched, gantry, stamp) if gantry is not None else float("nan")
                     vsl_ok = math.isfinite(limit_mph)
-                    p.add_vsl(stamp, vsl_ok, vsl_ok, limit_mph * C.MPS_PER_MPH if vsl_ok else float("nan"))
-                    if lead and lead[0]:
-                        gap = lead[1] + 2.5  # getLeader's gap excludes minGap
-                        lv = state[lead[0]][tc.VAR_SPEED] if lead[0] in state else traci.vehicle.getSpeed(lead[0])
-                        p.add_lead(stamp, True, gap, lv - v)
-                    else:
-                        p.add_lead(stamp, False, 252.0, 0.0)
-                    r = radars[vid]
-                    p.add_radar_cycle(stamp - RADAR_PERIOD_S, r.scan(x, y, v, others))
-                    p.add_radar_cycle(stamp, r.scan(x, y, v, others))
-                    st = p.add_vehicle_state(stamp, v, drive_mode)
-                    cost["pipeline_s"] += time.perf_counter() - p0
-                    u = st.u_mps2 if (st is not None and st.command_published) else 0.0
-                    traci.vehicle.setSpeed(vid, max(0.0, v + u * STEP_S))
+                    st, lead = drive_controlled(traci, tc, vid, p, radars[vid], state, main, main_x, stamp,
+                                                limit_mph, drive_mode, cost)
                     cost["ctrl_vehicle_steps"] += 1
                     # per-step metrics of the controlled vehicles
                     m.ctrl_steps += 1
@@ -207,7 +190,7 @@ def run(cfg: RunConfig, trace=None):
                         if v <= vl + PAPER_RULE_TOL_MPS:
                             m.ctrl_compliant += 1
                     if lead and lead[0] and lead[1] >= 0:
-                        gap = lead[1] + 2.5
+                        gap = lead[1] + MIN_GAP_M
                         m.min_gap_m = min(m.min_gap_m, gap)
                         if v > 1.0:
                             m.min_headway_s = min(m.min_headway_s, gap / v)
@@ -254,6 +237,39 @@ def run(cfg: RunConfig, trace=None):
         row["_stations"] = {k: a[0] / a[1] for k, a in station_acc.items()}
         row["_t0"] = t0
     return row
+
+
+def drive_controlled(traci, tc, vid, p, radar, state, main, main_x, stamp, limit_mph, drive_mode, cost,
+                     set_speed_mps=SET_SPEED_MPS):
+    """One 10 Hz cycle of a controlled vehicle: what its car would publish (cruise engaged at
+    the driver's set speed, the posted limit of its gantry, the ACC lead, two radar cycles at
+    20 Hz), one MiddlewayPipeline cycle, and its command as the next step's speed (SUMO's
+    checks are off for it: speed mode 0). main: (x, id, y, length, v) of the vehicles on the
+    main line sorted by x, main_x their x. Returns (pipeline state, SUMO leader)."""
+    s = state[vid]
+    x, y = s[tc.VAR_POSITION]
+    v = s[tc.VAR_SPEED]
+    i0 = bisect.bisect_right(main_x, x)
+    i1 = bisect.bisect_right(main_x, x + 160.0)
+    others = [(o[1], o[0], o[2], o[3], o[4]) for o in main[i0:i1] if o[1] != vid]
+    lead = traci.vehicle.getLeader(vid, LEAD_MAX_RANGE_M)
+    p0 = time.perf_counter()
+    p.add_cruise(stamp, True, set_speed_mps)
+    vsl_ok = math.isfinite(limit_mph)
+    p.add_vsl(stamp, vsl_ok, vsl_ok, limit_mph * C.MPS_PER_MPH if vsl_ok else float("nan"))
+    if lead and lead[0]:
+        gap = lead[1] + MIN_GAP_M  # getLeader's gap excludes the follower's minGap
+        lv = state[lead[0]][tc.VAR_SPEED] if lead[0] in state else traci.vehicle.getSpeed(lead[0])
+        p.add_lead(stamp, True, gap, lv - v)
+    else:
+        p.add_lead(stamp, False, 252.0, 0.0)
+    p.add_radar_cycle(stamp - RADAR_PERIOD_S, radar.scan(x, y, v, others))
+    p.add_radar_cycle(stamp, radar.scan(x, y, v, others))
+    st = p.add_vehicle_state(stamp, v, drive_mode)
+    cost["pipeline_s"] += time.perf_counter() - p0
+    u = st.u_mps2 if (st is not None and st.command_published) else 0.0
+    traci.vehicle.setSpeed(vid, max(0.0, v + u * STEP_S))
+    return st, lead
 
 
 def _std(xs):

@@ -1,0 +1,113 @@
+"""The paper's claim as a scenario: traffic ahead runs well above the posted limit, a string of
+controlled vehicles follows one behind another. Straight 4-lane road, one posted limit.
+
+Set-up (all ASSUMED, chosen to make the claim testable): ROAD_M of road; HUMANS human
+vehicles start spread over the 4 lanes ahead of the string at FAST_MPS (their vType's
+maxSpeed, so they hold it); the string of N controlled vehicles starts in the right lane at
+V0_MPS, spaced by the barrier's time gap (2 s x v + 15 m) so that no one starts in CBF; the
+posted limit is V_GR_MPH everywhere; the drivers' set speed is 32 m/s.
+Variants: "ahead": only those HUMANS, who pull away (the traffic ahead leaves the radar);
+"alongside": in addition a steady stream of fast human vehicles (SIDE_FLOW_VEH_H per lane in
+the three left lanes, no lane changes) passes the string for the whole run."""
+import math
+import os
+import subprocess
+
+from . import corridor as C
+from .env import setup, sumo_binary
+from .radar import Radar
+from .simulation import STEP_S, STYLES, drive_controlled
+
+ROAD_M = 12000.0
+FAST_MPS = 31.0
+V0_MPS = 26.0
+V_GR_MPH = 55.0
+HUMANS = 12
+SIDE_FLOW_VEH_H = 900.0
+
+
+def _net(work, variant, duration_s):
+    os.makedirs(work, exist_ok=True)
+    nod = os.path.join(work, "s.nod.xml")
+    edg = os.path.join(work, "s.edg.xml")
+    net = os.path.join(work, "s.net.xml")
+    with open(nod, "w") as f:
+        f.write('<nodes><node id="a" x="0" y="0"/><node id="b" x="%.1f" y="0"/></nodes>\n' % ROAD_M)
+    with open(edg, "w") as f:
+        f.write('<edges><edge id="road" from="a" to="b" numLanes="4" speed="40"/></edges>\n')
+    subprocess.run([sumo_binary("netconvert"), "-n", nod, "-e", edg, "-o", net, "--no-warnings", "true"],
+                   check=True, capture_output=True)
+    rou = os.path.join(work, "s.rou.xml")
+    with open(rou, "w") as f:
+        f.write('<routes><vType id="fast" maxSpeed="%.2f" speedFactor="1" carFollowModel="IDM" length="4.8"/>\n'
+                '<vType id="middleway" length="4.6" minGap="2.5" accel="2.0" decel="3.5" emergencyDecel="9" '
+                'speedFactor="1"/>\n<vType id="side" maxSpeed="%.2f" speedFactor="1" carFollowModel="IDM" '
+                'length="4.8" lcStrategic="-1" lcSpeedGain="0" lcKeepRight="0" lcCooperative="0"/>\n'
+                '<route id="r" edges="road"/>\n' % (FAST_MPS, FAST_MPS))
+        if variant == "alongside":
+            for lane in (1, 2, 3):
+                f.write('<flow id="side%d" type="side" route="r" begin="0" end="%.0f" vehsPerHour="%.0f" '
+                        'departLane="%d" departSpeed="%.2f"/>\n' % (lane, duration_s, SIDE_FLOW_VEH_H, lane, FAST_MPS))
+        f.write("</routes>\n")
+    return net, rou
+
+
+def run_string(style, n, duration_s, work, seed=1, variant="ahead"):
+    """Returns {member index (0 = front): [(t, x, v, v_des, mode), ...]} and the limit in m/s."""
+    setup()
+    import libsumo as traci
+    from libsumo import constants as tc
+    from middleway_controller.pipeline import Config, DriveMode, Pipeline, RadarTrack
+
+    if variant not in ("ahead", "alongside"):
+        raise ValueError("variant %r: ahead or alongside" % variant)
+    net, rou = _net(work, variant, duration_s)
+    traci.start([sumo_binary("sumo"), "-n", net, "-r", rou, "--step-length", str(STEP_S), "--seed", str(seed),
+                 "--collision.action", "remove", "--no-step-log", "true", "--no-warnings", "true"])
+    v_gr = V_GR_MPH * C.MPS_PER_MPH
+    members = []
+    try:
+        gap0 = 2.0 * V0_MPS + 15.0 + 4.6
+        x_front = 400.0 + (n - 1) * gap0
+        for i in range(n):
+            vid = "s%d" % i
+            traci.vehicle.add(vid, "r", typeID="middleway", departPos=str(x_front - i * gap0), departLane="0",
+                              departSpeed=str(V0_MPS))
+            members.append(vid)
+        for k in range(HUMANS):
+            traci.vehicle.add("h%d" % k, "r", typeID="fast", departLane=str(k % 4),
+                              departPos=str(x_front + 40.0 + 25.0 * k), departSpeed=str(FAST_MPS))
+        traci.simulationStep()
+        pipes, radars = {}, {}
+        for i, vid in enumerate(members):
+            traci.vehicle.setSpeedMode(vid, 0)
+            traci.vehicle.setLaneChangeMode(vid, 0)  # the string stays in its lane
+            pipes[vid] = Pipeline(Config())
+            radars[vid] = Radar(1000 * seed + i, RadarTrack)
+        subscribed = set()
+        trace = {i: [] for i in range(n)}
+        cost = {"pipeline_s": 0.0}
+        dm = DriveMode(STYLES[style])
+        t = 0.0
+        collisions = 0
+        while t < duration_s:
+            for vid in traci.vehicle.getIDList():
+                if vid not in subscribed:
+                    traci.vehicle.subscribe(vid, [tc.VAR_POSITION, tc.VAR_SPEED, tc.VAR_LENGTH])
+                    subscribed.add(vid)
+            traci.simulationStep()
+            t = traci.simulation.getTime()
+            collisions += len(traci.simulation.getCollisions())
+            state = traci.vehicle.getAllSubscriptionResults()
+            main = sorted((s[tc.VAR_POSITION][0], vid, s[tc.VAR_POSITION][1], s[tc.VAR_LENGTH], s[tc.VAR_SPEED])
+                          for vid, s in state.items())
+            main_x = [o[0] for o in main]
+            for i, vid in enumerate(members):
+                if vid not in state:
+                    continue
+                st, _ = drive_controlled(traci, tc, vid, pipes[vid], radars[vid], state, main, main_x, 1000.0 + t,
+                                         V_GR_MPH, dm, cost)
+                trace[i].append((t, state[vid][tc.VAR_POSITION][0], state[vid][tc.VAR_SPEED], st.v_des_mps, int(st.mode)))
+    finally:
+        traci.close()
+    return trace, v_gr, collisions
