@@ -9,9 +9,9 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 # MiddlewayPipeline (ROS-free, Python binding) equals the nodelet chain, in lockstep, on the
 # committed controller bags (issue 13). The simulator bag runs the same check:
-#   rostest middleway_controller pipeline_equals_nodelets.test bag_name:=sim_controller_replay_wb_0700.bag
+#   rostest middleway_controller pipeline_equals_nodelets.test bag_name:=sim_controller_replay_wb_0700
 if(CATKIN_ENABLE_TESTING)
   add_rostest(test/pipeline_equals_nodelets.test DEPENDENCIES middleway_controller_pipeline_py)
-  add_rostest(test/pipeline_equals_nodelets.test ARGS bag_name:=controller_radar_rules.bag
+  add_rostest(test/pipeline_equals_nodelets.test ARGS bag_name:=controller_radar_rules
     DEPENDENCIES middleway_controller_pipeline_py)
 endif()

@@ -10,6 +10,7 @@ a radar cycle, /middleway/state for an ego speed) or a short settle time for inp
 output. The same sequence goes through one MiddlewayPipeline. Every cycle state must agree:
 mode, command published, u and v_des within 1e-9, the stale flags. (~bag: the bag.)
 """
+import io
 import math
 import sys
 import threading
@@ -90,6 +91,11 @@ class PipelineEqualsNodelets(unittest.TestCase):
                     time.sleep(SETTLE_S)
                     if pipeline.watchdog(now.to_sec()) is not None:
                         cls.pipeline_watchdog_states += 1
+                if type(msg) is not INPUTS[topic]:
+                    # a bag written before a message gained constants: same wire layout, new class
+                    buf = io.BytesIO()
+                    msg.serialize(buf)
+                    msg = INPUTS[topic]().deserialize(buf.getvalue())
                 pubs[topic].publish(msg)
                 if topic == "/car/state":
                     s = pipeline.add_vehicle_state(ts, msg.speed_mps, DriveMode(msg.drive_mode if msg.drive_mode <= 2 else 0),
