@@ -106,6 +106,8 @@ def run(cfg: RunConfig, trace=None):
     net = Network(rds, gantries, cfg.mm_hi, cfg.mm_lo, t0, t0 + dur).write(cfg.work_dir, cfg.penetration)
     g_x = [(net.x(mm), g) for g, mm in net.gantries()]
     g_x.sort()
+    g_xs = [gx for gx, _ in g_x]
+    g_ids = [g for _, g in g_x]
     traci.start([sumo_binary("sumo"), "-n", net.net_file, "-r", net.routes_file, "-a", net.add_file,
                  "--step-length", str(STEP_S), "--seed", str(cfg.seed), "--begin", "0", "--end", str(dur),
                  "--collision.action", "remove", "--collision.check-junctions", "true",
@@ -118,7 +120,9 @@ def run(cfg: RunConfig, trace=None):
     end_edge = net.main_edges[-1]
     x_end = net.x(cfg.mm_lo)
     seg_m = 1000.0
-    station_x = {mm: net.x(mm) for mm in net.stations}
+    st_sorted = sorted((net.x(mm), mm) for mm in net.stations)
+    st_xs = [sx for sx, _ in st_sorted]
+    st_mm = [mm for _, mm in st_sorted]
     station_acc = {}    # (mm, bin) -> [sum, n]
     cost = {"sumo_s": 0.0, "ctrl_s": 0.0, "ctrl_vehicle_steps": 0, "steps": 0, "pipeline_s": 0.0}
     vars_all = [tc.VAR_POSITION, tc.VAR_SPEED, tc.VAR_ACCELERATION, tc.VAR_LENGTH, tc.VAR_ROAD_ID]
@@ -167,10 +171,8 @@ def run(cfg: RunConfig, trace=None):
                         continue
                     x, y = s[tc.VAR_POSITION]
                     v = s[tc.VAR_SPEED]
-                    gantry = None
-                    for gx, g in g_x:
-                        if gx <= x:
-                            gantry = g
+                    gi = bisect.bisect_right(g_xs, x) - 1
+                    gantry = g_ids[gi] if gi >= 0 else None
                     limit_mph = posted_mph(sched, gantry, stamp) if gantry is not None else float("nan")
                     vsl_ok = math.isfinite(limit_mph)
                     st, lead = drive_controlled(traci, tc, vid, p, radars[vid], state, main, main_x, stamp,
@@ -213,10 +215,8 @@ def run(cfg: RunConfig, trace=None):
                         continue
                     m.all_samples += 1
                     m.all_speed_sum += v
-                    gantry = None
-                    for gx, g in g_x:
-                        if gx <= x:
-                            gantry = g
+                    gi = bisect.bisect_right(g_xs, x) - 1
+                    gantry = g_ids[gi] if gi >= 0 else None
                     lim = posted_mph(sched, gantry, stamp) if gantry is not None else float("nan")
                     if math.isfinite(lim):
                         m.all_limited += 1
@@ -224,11 +224,12 @@ def run(cfg: RunConfig, trace=None):
                             m.all_compliant += 1
                     m.seg_speeds.setdefault(int(x // seg_m), []).append(v)
                     if cfg.record_stations:
-                        for mm, sx in station_x.items():
-                            if abs(x - sx) <= STATION_HALF_WIDTH_M:
-                                a = station_acc.setdefault((mm, bin_i), [0.0, 0])
-                                a[0] += v
-                                a[1] += 1
+                        j = bisect.bisect_left(st_xs, x - STATION_HALF_WIDTH_M)
+                        while j < len(st_xs) and st_xs[j] <= x + STATION_HALF_WIDTH_M:
+                            a = station_acc.setdefault((st_mm[j], bin_i), [0.0, 0])
+                            a[0] += v
+                            a[1] += 1
+                            j += 1
     finally:
         traci.close()
     row = _row(cfg, rds, m, dur, x_end)
