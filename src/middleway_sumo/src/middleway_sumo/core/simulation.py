@@ -191,8 +191,8 @@ def run(cfg: RunConfig, trace=None):
                             m.paper_steps["above"] += 1
                         if v <= vl + PAPER_RULE_TOL_MPS:
                             m.ctrl_compliant += 1
-                    if lead and lead[0] and lead[1] >= 0:
-                        gap = lead[1] + MIN_GAP_M
+                    if lead and lead[0]:
+                        gap = lead[1] + MIN_GAP_M  # bumper to bumper (getLeader leaves out minGap)
                         m.min_gap_m = min(m.min_gap_m, gap)
                         if v > 1.0:
                             m.min_headway_s = min(m.min_headway_s, gap / v)
