@@ -94,3 +94,25 @@ class Study(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class StringOfControlledVehicles(unittest.TestCase):
+    def test_string_reaches_the_posted_limit_once_fast_traffic_is_out_of_range(self):
+        # "ahead" variant: the fast (31 m/s) traffic ahead pulls away; once no faster vehicle
+        # has been in radar range for the 5 s window, v_pr is none and the law gives
+        # v_des = v_gr (55 mph = 24.587 m/s) for every member; the ramp (-2 m/s^2) and P
+        # bring v there within seconds. The front member (sport: v_des = 31 - 2 = 29 while
+        # the traffic is in range) takes longest: 150 m at a closing speed of 2 m/s is 75 s.
+        from middleway_sumo.core.string_scenario import run_string
+        with tempfile.TemporaryDirectory() as work:
+            trace, v_gr, collisions = run_string("sport", 4, 120.0, work, variant="ahead")
+        self.assertAlmostEqual(v_gr, 55 * 0.44704, places=9)
+        self.assertEqual(collisions, 0)
+        for i, tr in trace.items():
+            last = [r for r in tr if r[0] >= 110.0]
+            self.assertTrue(last)
+            for t, x, v, v_des, mode in last:
+                self.assertAlmostEqual(v_des, v_gr, delta=1e-6, msg="member %d at t=%.1f" % (i + 1, t))
+                self.assertLess(abs(v - v_gr), 0.5, "member %d at t=%.1f: v %.2f" % (i + 1, t, v))
+        # while the traffic was in range the front member ran above the limit (Middleway)
+        self.assertGreater(max(r[2] for r in trace[0] if 10.0 <= r[0] <= 40.0), v_gr + 1.0)
