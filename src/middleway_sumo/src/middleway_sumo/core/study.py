@@ -114,6 +114,8 @@ def sweep(specs, results_csv, workers=0, ray_address=None):
         progress(finished, 0, 0, failed)
         sys.stderr.write("\n")
         return failed
+    # Ray nices its workers (15) by default; the runs are the work here, at normal priority.
+    os.environ.setdefault("RAY_worker_niceness", "0")
     import ray
     if ray_address:
         ray.init(address=ray_address, include_dashboard=False, log_to_driver=False)
