@@ -20,5 +20,6 @@ def derive_vsl_schedule_tool():
     import catkin.find_in_workspaces as fw  # noqa: E402 (catkin's own lookup of built tools)
     found = fw.find_in_workspaces(project="middleway_sim", path="derive_vsl_schedule", search_dirs=["libexec"])
     if not found:
-        raise RuntimeError("middleway_sim's derive_vsl_schedule is not built (add middleway_sim to the build)")
+        raise RuntimeError("middleway_sim's derive_vsl_schedule not found in the workspace (build middleway_sim; "
+                           "an install space needs middleway_sim to install it)")
     return found[0]
