@@ -37,6 +37,7 @@ include_directories(include ${catkin_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_core
   src/core/cbf_filter.cpp
   src/core/forward_collision_warning.cpp
+  src/core/middleway_pipeline.cpp
   src/core/params.cpp
   src/core/prevailing_speed_estimator.cpp
   src/core/speed_controller.cpp
@@ -113,6 +114,18 @@ install(DIRECTORY cfg config doc launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTI
 catkin_install_python(PROGRAMS scripts/plot_cbf_closed_loop.py scripts/plot_fcw_envelope.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+# Python binding of MiddlewayPipeline: middleway_controller.pipeline, next to the messages in
+# devel's python path (and installed there).
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_library(${PROJECT_NAME}_pipeline_py MODULE src/py/pipeline_module.cpp)
+target_link_libraries(${PROJECT_NAME}_pipeline_py PRIVATE ${PROJECT_NAME}_core pybind11::module)
+set_target_properties(${PROJECT_NAME}_pipeline_py PROPERTIES OUTPUT_NAME pipeline PREFIX ""
+  SUFFIX ".${Python3_SOABI}${CMAKE_SHARED_MODULE_SUFFIX}" CXX_VISIBILITY_PRESET hidden
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+install(TARGETS ${PROJECT_NAME}_pipeline_py LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+
 # ---- rostests of the ROS layer: replay of the scripted bags through the nodelet manager and,
 # the same check, through the standalone nodes; the live pipeline; bad parameters refused.
 if(CATKIN_ENABLE_TESTING)
@@ -122,6 +135,12 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/radar_rules_replay.test)
   add_rostest(test/live_pipeline.test)
   add_rostest(test/param_refusal.test)
+  # MiddlewayPipeline (ROS-free, Python binding) equals the nodelet chain, in lockstep, on the
+  # committed controller bags (issue 13). The simulator bag runs the same check:
+  #   rostest middleway_controller pipeline_equals_nodelets.test bag_name:=sim_controller_replay_wb_0700
+  add_rostest(test/pipeline_equals_nodelets.test DEPENDENCIES ${PROJECT_NAME}_pipeline_py)
+  add_rostest(test/pipeline_equals_nodelets.test ARGS bag_name:=controller_radar_rules
+    DEPENDENCIES ${PROJECT_NAME}_pipeline_py)
   # .cfg and yaml defaults and ranges against the core structs' (print_defaults)
   add_test(NAME ${PROJECT_NAME}_test_defaults
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_defaults.py)

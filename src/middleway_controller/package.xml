@@ -18,8 +18,10 @@
   <depend>diagnostic_updater</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>pluginlib</depend>
+  <build_depend>pybind11-dev</build_depend>
   <exec_depend>rosbag</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>middleway_common</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>python3-pytest</test_depend>
