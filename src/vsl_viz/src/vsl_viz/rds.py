@@ -23,13 +23,19 @@ Bad-data rule (counted in ``SpeedField.quality``, never interpolated over):
 
 import csv
 import math
+import os
+import re
 
 import numpy as np
+
+from .cli_io import CliInputError
 
 BIN_S = 30.0
 MAX_VALID_SPEED_MPH = 100.0
 DROPOUT_MIN_BINS = 2
 LANES = (1, 2, 3, 4)
+MAX_LATENCY_S = 3600.0  # the paper's longest is 300 s; an hour is far past any use
+MAX_LATENCIES = 20
 
 # Reasons a trajectory point gets no estimate (the keys of the exclusion counts).
 REASON_OUTSIDE_STATIONS = "outside_station_range"
@@ -37,7 +43,7 @@ REASON_NO_BIN = "no_bin_at_time"
 REASON_UNUSABLE = "unusable_rds_point"
 
 
-class RdsInputError(ValueError):
+class RdsInputError(CliInputError):
     """The RDS file (or an argument about it) cannot be used; the message says why."""
 
 
@@ -160,11 +166,63 @@ def estimate_with_latency(field, x_mm, t_s, latency_s):
 
 # -- loading ------------------------------------------------------------------------------
 
-def _parse_float(text, what, line_no, path):
-    try:
-        return float(text)
-    except ValueError:
-        raise RdsInputError("%s:%d: %s is not a number: %r" % (path, line_no, what, text))
+# Plain decimal numbers as the export writes them ("53.3", "1720436430.0", "-1", "1.5e3");
+# float() would also take "nan", "inf", "1_000" and " 5 ", which no export writes.
+_NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d{1,3})?\Z")
+# The range a row's station and time must lie in: I-24 runs MM 0-185 in Tennessee; unix time
+# on 32 bits (1970-2106), as the bags' stamps.
+MILE_MARKER_RANGE = (0.0, 1000.0)
+TIME_RANGE_S = (0.0, 4294967295.0)
+# The station x bin grid may hold at most this many cells per data row (at least
+# MIN_GRID_CELLS): a row years after the others would otherwise make a grid of billions of
+# absent cells. Memory stays bounded by the file's size, not by its time stamps.
+MAX_CELLS_PER_ROW = 20
+MIN_GRID_CELLS = 1000000
+# A line longer than this is not an RDS row (the export's are ~100 characters).
+MAX_LINE_CHARS = 4096
+
+
+def _parse_float(text, what, line_no, path, lo=None, hi=None):
+    raw = text.strip() if text is not None else ""
+    if not _NUMBER.match(raw):
+        raise RdsInputError("%s:%d: %s is not a number: %r" % (path, line_no, what, text[:40]))
+    v = float(raw)
+    if lo is not None and not (math.isfinite(v) and lo <= v <= hi):
+        raise RdsInputError("%s:%d: %s = %s is outside [%.10g, %.10g]" % (path, line_no, what, raw, lo, hi))
+    return v
+
+
+def _rows(path, fh, mm_col, col, n_header):
+    """(mm, t, speed, line) per data row; every malformed row is an error naming its line."""
+    reader = csv.reader(fh)
+    next(reader)  # the header, read by the caller
+    while True:
+        line_no = reader.line_num + 1
+        try:
+            fields = next(reader)
+        except StopIteration:
+            return
+        except UnicodeDecodeError as e:
+            raise RdsInputError("%s:%d: not text (UTF-8): byte 0x%02x; is this an RDS CSV?"
+                                % (path, line_no, e.object[e.start]))
+        except csv.Error as e:
+            raise RdsInputError("%s:%d: not a CSV row: %s" % (path, line_no, e))
+        line_no = reader.line_num  # a quoted field may span lines: the row's last line
+        if not fields:
+            continue  # a blank line
+        if len(fields) != n_header:
+            raise RdsInputError("%s:%d: %d fields, the header has %d (a row cut short?)"
+                                % (path, line_no, len(fields), n_header))
+        yield fields, line_no
+
+
+def _ends_with_newline(path):
+    with open(path, "rb") as fh:
+        fh.seek(0, os.SEEK_END)
+        if fh.tell() == 0:
+            return False
+        fh.seek(-1, os.SEEK_END)
+        return fh.read(1) in (b"\n", b"\r")
 
 
 def load_rds(path, lane=1):
@@ -173,33 +231,46 @@ def load_rds(path, lane=1):
     if lane not in LANES:
         raise RdsInputError("--lane must be one of %s, got %r" % (LANES, lane))
     col = "lane%d_speed" % lane
+    if os.path.isdir(path):
+        raise RdsInputError("RDS file %s is a directory" % path)
     try:
-        fh = open(path, newline="")
+        fh = open(path, newline="", encoding="utf-8", errors="strict")
     except OSError as e:
         raise RdsInputError("cannot read RDS file %s: %s" % (path, e.strerror or e))
+    csv.field_size_limit(MAX_LINE_CHARS)
     with fh:
-        reader = csv.DictReader(fh)
-        if reader.fieldnames is None:
+        try:
+            header = next(csv.reader(fh), None)
+        except UnicodeDecodeError as e:
+            raise RdsInputError("%s:1: not text (UTF-8): byte 0x%02x; is this an RDS CSV?"
+                                % (path, e.object[e.start]))
+        except csv.Error as e:
+            raise RdsInputError("%s:1: not a CSV header: %s" % (path, e))
+        if not header:
             raise RdsInputError("%s: empty file (expected a CSV header)" % path)
+        header = [h.strip() for h in header]
         # `milemarker` is the station to 0.01 mile; TDOT's rounded label only if it is absent
-        mm_col = "milemarker" if "milemarker" in reader.fieldnames else "tdot_milemarker"
-        missing = [c for c in (mm_col, "time_unix_fix", col) if c not in reader.fieldnames]
+        mm_col = "milemarker" if "milemarker" in header else "tdot_milemarker"
+        missing = [c for c in (mm_col, "time_unix_fix", col) if c not in header]
         if missing:
             raise RdsInputError("%s: missing column(s) %s; header is %s"
-                                % (path, ", ".join(missing), ",".join(reader.fieldnames)))
-        rows = []
-        for line_no, r in enumerate(reader, start=2):
-            mm = _parse_float(r[mm_col], mm_col, line_no, path)
-            t = _parse_float(r["time_unix_fix"], "time_unix_fix", line_no, path)
-            if not (math.isfinite(mm) and math.isfinite(t)):
-                raise RdsInputError("%s:%d: milemarker/time must be finite" % (path, line_no))
-            raw = (r[col] or "").strip()
-            v = float("nan") if raw == "" else _parse_float(raw, col, line_no, path)
-            rows.append((mm, t, v))
-    if not rows:
+                                % (path, ", ".join(missing), ",".join(header)[:200]))
+        fh.seek(0)
+        i_mm, i_t, i_v = header.index(mm_col), header.index("time_unix_fix"), header.index(col)
+        mms, ts, vs, lines = [], [], [], []
+        for fields, line_no in _rows(path, fh, mm_col, col, len(header)):
+            mms.append(_parse_float(fields[i_mm], mm_col, line_no, path, *MILE_MARKER_RANGE))
+            ts.append(_parse_float(fields[i_t], "time_unix_fix", line_no, path, *TIME_RANGE_S))
+            raw = fields[i_v].strip()
+            # blank = no measurement; any number is kept here and judged by the bad-data rule
+            vs.append(float("nan") if raw == "" else _parse_float(raw, col, line_no, path))
+            lines.append(line_no)
+    if not mms:
         raise RdsInputError("%s: no data rows" % path)
-    data = np.array(rows, dtype=float)
-    return field_from_rows(data[:, 0], data[:, 1], data[:, 2], lane=lane, source=str(path))
+    if not _ends_with_newline(path):
+        # the export ends every row with a newline: a last row without one was cut short
+        raise RdsInputError("%s:%d: the file ends inside this row (cut short?)" % (path, lines[-1]))
+    return field_from_rows(mms, ts, vs, lane=lane, source=str(path), line_no=lines)
 
 
 def _station_dropouts(unusable, whole_gap):
@@ -222,15 +293,30 @@ def _station_dropouts(unusable, whole_gap):
     return out
 
 
-def field_from_rows(mm, t, v, lane=None, source=None):
+def field_from_rows(mm, t, v, lane=None, source=None, line_no=None):
     """Builds the SpeedField from per-row (station mile marker, bin end time, speed) and
     applies the bad-data rule. Rows off the 30 s grid are refused (the file is not in the
-    expected layout)."""
+    expected layout), and so are times spread so far apart that the grid would be almost all
+    absent bins (its size is bounded by the number of rows). line_no: each row's line in the
+    file, for the messages."""
     mm = np.asarray(mm, dtype=float)
     t = np.asarray(t, dtype=float)
     v = np.asarray(v, dtype=float)
+    if not (np.isfinite(mm).all() and np.isfinite(t).all()):
+        raise RdsInputError("%s: mile markers and times must be finite numbers" % source)
     stations = np.unique(mm)
     t0, t1 = t.min(), t.max()
+    n_bins_f = (t1 - t0) / BIN_S + 1.0
+    max_cells = max(MAX_CELLS_PER_ROW * t.size, MIN_GRID_CELLS)
+    if stations.size * n_bins_f > max_cells:
+        # name the row farthest from the median time: the one that spreads the grid
+        k = int(np.argmax(np.abs(t - np.median(t))))
+        where = ("line %d" % line_no[k]) if line_no is not None else ("row %d" % k)
+        raise RdsInputError(
+            "%s: %s: time %.0f is %.1f days from the file's median time; %d rows over %d "
+            "stations would need %.3g bins of %g s (more than %d grid cells): not one RDS "
+            "morning" % (source, where, t[k], abs(t[k] - np.median(t)) / 86400.0, t.size,
+                         stations.size, n_bins_f, BIN_S, max_cells))
     off = np.abs((t - t0) / BIN_S - np.round((t - t0) / BIN_S))
     if np.any(off > 1e-6):
         bad = t[off > 1e-6][0]
@@ -438,4 +524,10 @@ def parse_latencies(text):
                             "got %r" % text)
     if not vals or any((not math.isfinite(v)) or v < 0 for v in vals):
         raise RdsInputError("--latency needs one or more latencies >= 0 s, got %r" % text)
+    for v in vals:
+        if v > MAX_LATENCY_S:
+            raise RdsInputError("--latency %g s: must be in [0, %g] s (data older than that "
+                                "says nothing about the road now)" % (v, MAX_LATENCY_S))
+    if len(set(vals)) > MAX_LATENCIES:
+        raise RdsInputError("--latency: at most %d latencies, got %d" % (MAX_LATENCIES, len(set(vals))))
     return sorted(set(vals))

@@ -117,31 +117,36 @@ def read_trajectory(bag_path, vsl_topic="/vsl/state", gps_topic="/gps/fix", mm_l
         def drop(reason):
             dropped[reason] = dropped.get(reason, 0) + 1
 
-        for n, (_, msg, bag_time) in enumerate(bag.read_messages(topics=[topic]), start=1):
-            if progress and (n % 5000 == 0 or n == total):
-                progress("reading %s: %d/%d messages" % (topic, n, total))
-            ts, fell_back = _stamp(msg, bag_time)
-            bag_time_used += fell_back
-            if kind == "vsl_state":
-                x = msg.vehicle_mile_marker
-                if not math.isfinite(x):
-                    drop("no_mile_marker")
-                elif not msg.in_corridor:
-                    drop("outside_corridor")
-                elif msg.direction == DIRECTION_EAST:
-                    drop("eastbound")
+        n = 0
+        try:
+            for n, (_, msg, bag_time) in enumerate(bag.read_messages(topics=[topic]), start=1):
+                if progress and (n % 5000 == 0 or n == total):
+                    progress("reading %s: %d/%d messages" % (topic, n, total))
+                ts, fell_back = _stamp(msg, bag_time)
+                bag_time_used += fell_back
+                if kind == "vsl_state":
+                    x = msg.vehicle_mile_marker
+                    if not math.isfinite(x):
+                        drop("no_mile_marker")
+                    elif not msg.in_corridor:
+                        drop("outside_corridor")
+                    elif msg.direction == DIRECTION_EAST:
+                        drop("eastbound")
+                    else:
+                        t.append(ts)
+                        a.append(x)
                 else:
-                    t.append(ts)
-                    a.append(x)
-            else:
-                if msg.status.status < 0:
-                    drop("no_fix")
-                elif not (math.isfinite(msg.latitude) and math.isfinite(msg.longitude)):
-                    drop("no_fix")
-                else:
-                    t.append(ts)
-                    b.append(msg.latitude)
-                    c.append(msg.longitude)
+                    if msg.status.status < 0:
+                        drop("no_fix")
+                    elif not (math.isfinite(msg.latitude) and math.isfinite(msg.longitude)):
+                        drop("no_fix")
+                    else:
+                        t.append(ts)
+                        b.append(msg.latitude)
+                        c.append(msg.longitude)
+        except Exception as e:  # rosbag raises ROSBagException, OSError (bz2/lz4), struct.error...
+            raise RdsInputError("bag %s is damaged: reading %s failed after %d of %d messages "
+                                "(%s: %s)" % (bag_path, topic, n, total, type(e).__name__, e))
     t = np.array(t, dtype=float)
     if kind == "vsl_state":
         x = np.array(a, dtype=float)

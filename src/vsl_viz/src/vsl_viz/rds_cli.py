@@ -7,7 +7,6 @@ Writes DIR/summary.json, DIR/estimates.csv and the PNG figures; exit 0 on succes
 input (with the reason on stderr), 1 on an unexpected failure.
 """
 
-import argparse
 import csv
 import datetime
 import hashlib
@@ -18,6 +17,7 @@ import sys
 import numpy as np
 
 from . import rds
+from .cli_io import CliInputError, OneLineParser, OutputDir, check_out_dir, check_range
 from .corridor_data import gps2vsl_data_path
 from .rds import latency_label
 
@@ -59,7 +59,7 @@ class Progress:
 
 
 def build_parser():
-    p = argparse.ArgumentParser(
+    p = OneLineParser(
         prog="rds_latency",
         description="Error of roadside-radar (RDS) speed estimates along a trajectory, per "
                     "data latency (the middleway paper's analysis).")
@@ -208,12 +208,27 @@ def format_table(stats, latencies):
     return "\n".join(lines)
 
 
+# Documented ranges of the numeric options (README_rds_latency.md).
+PROBE_EVERY_RANGE_S = (10.0, 86400.0)  # shorter: millions of points for no new information
+BAG_TIME_OFFSET_RANGE_S = (-4294967295.0, 4294967295.0)
+
+
+def check_arguments(args):
+    """Every numeric option finite and in its range, --out usable, before any work."""
+    check_range("--probe-every", args.probe_every, *PROBE_EVERY_RANGE_S, unit="s")
+    check_range("--from-mm", args.from_mm, *rds.MILE_MARKER_RANGE, unit="mile marker")
+    check_range("--to-mm", args.to_mm, *rds.MILE_MARKER_RANGE, unit="mile marker")
+    check_range("--bag-time-offset", args.bag_time_offset, *BAG_TIME_OFFSET_RANGE_S, unit="s")
+    if args.plot_probe is not None and args.plot_probe < 0:
+        raise rds.RdsInputError("--plot-probe %d: probes are numbered from 0" % args.plot_probe)
+    check_out_dir(args.out)
+
+
 def run(argv=None):
     args = build_parser().parse_args(argv)
     progress = Progress(quiet=args.quiet)
     latencies = rds.parse_latencies(args.latency)
-    if args.probe_every <= 0:
-        raise rds.RdsInputError("--probe-every must be > 0 s")
+    check_arguments(args)
     progress("reading %s (lane %d)" % (args.rds_csv, args.lane))
     field = rds.load_rds(args.rds_csv, args.lane)
     if args.bag:
@@ -263,7 +278,6 @@ def run(argv=None):
     plot_stats = {"%g" % L: rds.error_stats(result["estimates"][L][pm & result["common"]]
                                             - result["ideal"][pm & result["common"]])
                   for L in latencies}
-    os.makedirs(args.out, exist_ok=True)
     quality = dict(field.quality)
     summary = {
         "tool": "vsl_viz rds_latency",
@@ -292,24 +306,25 @@ def run(argv=None):
         "plot_trajectory": int(plot_id),
         "plot_trajectory_errors": plot_stats,
     }
-    with open(os.path.join(args.out, "summary.json"), "w") as fh:
-        json.dump(summary, fh, indent=2)
-        fh.write("\n")
-    write_estimates_csv(os.path.join(args.out, "estimates.csv"), result, ids, latencies)
-    if not args.no_plots:
-        from . import rds_plots
-        name = os.path.basename(args.rds_csv)
-        what = ("drive bag %s" % os.path.basename(args.bag)) if args.bag else \
-            "virtual probe %d" % plot_id
-        rds_plots.plot_trajectory(
-            os.path.join(args.out, "trajectory.png"), result, pm,
-            "RDS estimates along %s (%s, lane %d)" % (what, name, args.lane), latencies)
-        rds_plots.plot_error_distributions(
-            os.path.join(args.out, "error_distributions.png"), result,
-            "Error vs ideal, %s lane %d" % (name, args.lane), latencies, PAPER_STD_MPH)
-        rds_plots.plot_speed_field(
-            os.path.join(args.out, "speed_field.png"), field, result, pm,
-            "RDS speed field %s lane %d with the trajectories" % (name, args.lane))
+    with OutputDir(args.out) as tmp:  # every file, or none of them
+        with open(os.path.join(tmp, "summary.json"), "w") as fh:
+            json.dump(summary, fh, indent=2)
+            fh.write("\n")
+        write_estimates_csv(os.path.join(tmp, "estimates.csv"), result, ids, latencies)
+        if not args.no_plots:
+            from . import rds_plots
+            name = os.path.basename(args.rds_csv)
+            what = ("drive bag %s" % os.path.basename(args.bag)) if args.bag else \
+                "virtual probe %d" % plot_id
+            rds_plots.plot_trajectory(
+                os.path.join(tmp, "trajectory.png"), result, pm,
+                "RDS estimates along %s (%s, lane %d)" % (what, name, args.lane), latencies)
+            rds_plots.plot_error_distributions(
+                os.path.join(tmp, "error_distributions.png"), result,
+                "Error vs ideal, %s lane %d" % (name, args.lane), latencies, PAPER_STD_MPH)
+            rds_plots.plot_speed_field(
+                os.path.join(tmp, "speed_field.png"), field, result, pm,
+                "RDS speed field %s lane %d with the trajectories" % (name, args.lane))
 
     q = quality
     print("RDS %s lane %d: %d stations (MM %.2f-%.2f), %d bins of 30 s, %s to %s"
@@ -349,8 +364,10 @@ def main(argv=None):
         argv = [a for a in sys.argv[1:] if not (a.startswith("__") and ":=" in a)]
     try:
         return run(argv)
-    except rds.RdsInputError as e:
-        sys.stderr.write("\nrds_latency: error: %s\n" % e)
+    except CliInputError as e:
+        # on a terminal the progress line may be open: the error replaces it
+        clear = "\r\033[K" if sys.stderr.isatty() else ""
+        sys.stderr.write("%srds_latency: error: %s\n" % (clear, " ".join(str(e).split())))
         return 2
     except KeyboardInterrupt:
         sys.stderr.write("\nrds_latency: interrupted\n")

@@ -7,12 +7,13 @@ Needs /middleway/state (middleway_controller/MiddlewayState) in the bag; time is
 message stamps. Writes DIR/summary.txt, DIR/mode_shares.csv, DIR/mode_shares.png, DIR/speed.png,
 DIR/vpr_minus_vsl.png.
 """
-import argparse
 import csv
 import math
 import os
 import sys
 import time
+
+from .cli_io import CliInputError, OneLineParser, OutputDir, check_out_dir, check_range
 
 MODE_NAMES = ["Disengaged", "Normal", "VSL", "Middleway", "CBF"]
 ENGAGED_MODES = [1, 2, 3, 4]
@@ -23,8 +24,8 @@ STATE_TOPIC = "/middleway/state"
 STATE_TYPE = "middleway_controller/MiddlewayState"
 
 
-class ReportError(Exception):
-    """A problem with the input the user must fix; printed without a traceback."""
+class ReportError(CliInputError):
+    """A problem with the input the user must fix; printed as one line, exit 2."""
 
 
 def mode_name(mode):
@@ -82,16 +83,21 @@ def read_states(bag_path, topic=STATE_TOPIC, progress_stream=sys.stderr):
         total = info[topic].message_count
         progress = Progress(f"reading {topic}", total, progress_stream)
         states = []
-        for n, (_, msg, bag_t) in enumerate(bag.read_messages(topics=[topic]), 1):
-            stamp = msg.header.stamp.to_sec()
-            states.append({
-                "t_s": stamp if stamp > 0.0 else bag_t.to_sec(),
-                "mode": int(msg.mode), "engaged": bool(msg.engaged),
-                "v_ego": msg.v_ego_mps, "v_pr": msg.v_pr_mps if msg.v_pr_valid else math.nan,
-                "v_vsl": msg.v_vsl_mps if msg.vsl_valid else math.nan, "v_des": msg.v_des_mps,
-                "v_offset": msg.v_offset_mps,
-            })
-            progress.update(n)
+        n = 0
+        try:
+            for n, (_, msg, bag_t) in enumerate(bag.read_messages(topics=[topic]), 1):
+                stamp = msg.header.stamp.to_sec()
+                states.append({
+                    "t_s": stamp if stamp > 0.0 else bag_t.to_sec(),
+                    "mode": int(msg.mode), "engaged": bool(msg.engaged),
+                    "v_ego": msg.v_ego_mps, "v_pr": msg.v_pr_mps if msg.v_pr_valid else math.nan,
+                    "v_vsl": msg.v_vsl_mps if msg.vsl_valid else math.nan, "v_des": msg.v_des_mps,
+                    "v_offset": msg.v_offset_mps,
+                })
+                progress.update(n)
+        except Exception as e:  # rosbag: ROSBagException, OSError (bz2/lz4 chunk), struct.error...
+            raise ReportError(f"{bag_path}: the bag is damaged: reading {topic} failed after {n} of "
+                              f"{total} messages ({type(e).__name__}: {e})") from e
         progress.update(total, final=True)
     if not states:
         raise ReportError(f"{bag_path}: {topic} has no messages")
@@ -222,13 +228,23 @@ def plot_mode_shares(per_mode, engaged, path, title):
     plt.close(fig)
 
 
+# --max-gap-s: at least one 50 Hz cycle, at most an hour (longer "gaps" are a different drive).
+MAX_GAP_RANGE_S = (0.02, 3600.0)
+
+
 def write_report(bag_path, out_dir, max_gap_s=0.5, progress_stream=sys.stderr):
+    check_range("--max-gap-s", max_gap_s, *MAX_GAP_RANGE_S, unit="s")
+    check_out_dir(out_dir)
     states = read_states(bag_path, progress_stream=progress_stream)
-    os.makedirs(out_dir, exist_ok=True)
+    with OutputDir(out_dir) as tmp:  # every file, or none of them
+        return _write_report(states, bag_path, out_dir, tmp, max_gap_s)
+
+
+def _write_report(states, bag_path, out_dir, tmp, max_gap_s):
     per_mode, total, engaged, gaps = mode_durations(states, max_gap_s)
     name = os.path.basename(bag_path)
 
-    with open(os.path.join(out_dir, "mode_shares.csv"), "w", newline="") as f:
+    with open(os.path.join(tmp, "mode_shares.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["mode", "seconds", "share_of_engaged"])
         for m in ENGAGED_MODES:
@@ -238,26 +254,26 @@ def write_report(bag_path, out_dir, max_gap_s=0.5, progress_stream=sys.stderr):
              f" ({100.0 * engaged / total if total else 0.0:.1f} %), disengaged {per_mode[0]:.1f} s",
              "share of engaged time per mode:"]
     for m in ENGAGED_MODES:
-        share = 100.0 * per_mode[m] / engaged if engaged else float("nan")
-        lines.append(f"  {mode_name(m):<10} {share:5.1f} %  ({per_mode[m]:.1f} s)")
+        share = f"{100.0 * per_mode[m] / engaged:5.1f}" if engaged else "   --"
+        lines.append(f"  {mode_name(m):<10} {share} %  ({per_mode[m]:.1f} s)")
     if gaps > 0:
         lines.append(f"gaps longer than {max_gap_s:g} s between controller cycles: {gaps:.1f} s, not counted")
-    plot_mode_shares(per_mode, engaged, os.path.join(out_dir, "mode_shares.png"), f"{name}: time in each mode")
-    plot_speed(states, os.path.join(out_dir, "speed.png"), f"{name}: speeds and control mode")
-    diffs = plot_vpr_minus_vsl(states, os.path.join(out_dir, "vpr_minus_vsl.png"),
+    plot_mode_shares(per_mode, engaged, os.path.join(tmp, "mode_shares.png"), f"{name}: time in each mode")
+    plot_speed(states, os.path.join(tmp, "speed.png"), f"{name}: speeds and control mode")
+    diffs = plot_vpr_minus_vsl(states, os.path.join(tmp, "vpr_minus_vsl.png"),
                                f"{name}: prevailing speed minus posted limit")
     lines.append(f"v_pr - v_vsl: {len(diffs)} cycles" +
                  (f", mean {sum(diffs) / len(diffs):+.2f} m/s, min {min(diffs):+.2f}, max {max(diffs):+.2f}"
                   if diffs else " (no cycle with both valid)"))
     lines.append(f"wrote {out_dir}/summary.txt, mode_shares.csv, mode_shares.png, speed.png, vpr_minus_vsl.png")
     text = "\n".join(lines) + "\n"
-    with open(os.path.join(out_dir, "summary.txt"), "w") as f:
+    with open(os.path.join(tmp, "summary.txt"), "w") as f:
         f.write(text)
     return text, per_mode, engaged
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(prog="report", description=__doc__.split("\n\n")[0])
+    p = OneLineParser(prog="report", description=__doc__.split("\n\n")[0])
     p.add_argument("bag", help="a bag with /middleway/state")
     p.add_argument("--out", required=True, help="output directory (created)")
     p.add_argument("--max-gap-s", type=float, default=0.5,
@@ -265,8 +281,8 @@ def main(argv=None):
     args = p.parse_args(argv)
     try:
         text, _, _ = write_report(args.bag, args.out, args.max_gap_s)
-    except ReportError as e:
-        print(f"report: error: {e}", file=sys.stderr)
+    except CliInputError as e:
+        print("report: error: " + " ".join(str(e).split()), file=sys.stderr)
         return 2
     sys.stdout.write(text)
     return 0
