@@ -297,7 +297,7 @@ def test_report_refuses_generated_bad_bags(tmp_path):
             assert (out / "notes.txt").read_text() == SENTINEL
             (out / "summary.json").write_text("earlier result\n")
             for extra in ("mode_shares.csv", "mode_shares.png", "speed.png", "vpr_minus_vsl.png",
-                          "paper_rule_shares.csv"):
+                          "paper_rule_shares.csv", "warnings.csv"):
                 if (out / extra).exists():
                     (out / extra).unlink()
             (out / "summary.txt").write_text("earlier result\n")
