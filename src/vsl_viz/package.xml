@@ -20,6 +20,7 @@
   <depend>can_to_ros</depend>
   <depend>gps2vsl</depend>
   <depend>middleway_controller</depend>
+  <depend>middleway_common</depend>
   <depend>eigen</depend>
   <depend>geographiclib</depend>
   <exec_depend>rospy</exec_depend>

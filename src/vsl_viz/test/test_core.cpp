@@ -1,13 +1,15 @@
-// Unit tests of the ROS-free core: map frame, heading, gantry table, marker content.
+// Unit tests of the ROS-free core: map frame, gantry table, marker content, palette, the paper's
+// rule, the warnings and the parameters' ranges.
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
-#include "vsl_viz/drive_scene.h"
-#include "vsl_viz/gantry_table.h"
-#include "vsl_viz/heading_estimator.h"
-#include "vsl_viz/local_map_frame.h"
+#include "vsl_viz/core/drive_markers_config.h"
+#include "vsl_viz/core/drive_scene.h"
+#include "vsl_viz/core/gantry_table.h"
+#include "vsl_viz/core/local_map_frame.h"
 
 using namespace vsl_viz;
 
@@ -43,46 +45,13 @@ TEST(LocalMapFrame, OriginIsZeroAndNorthIsY) {
   EXPECT_NEAR(back.y(), kCorridorOriginLongitudeDeg + 0.01, 1e-6);
 }
 
-TEST(HeadingEstimator, HeadingFromSuccessiveFixes) {
-  HeadingEstimator h;
-  EXPECT_FALSE(h.update(0.0, {0.0, 0.0}));
-  EXPECT_FALSE(h.update(0.1, {1.0, 0.0}));  // moved 1 m: below the 3 m baseline
-  auto yaw = h.update(0.2, {3.5, 0.0});
-  ASSERT_TRUE(yaw);
-  EXPECT_NEAR(*yaw, 0.0, 1e-9);  // east
-  yaw = h.update(0.4, {3.5, 10.0});
-  ASSERT_TRUE(yaw);
-  EXPECT_NEAR(*yaw, M_PI / 2, 1e-9);  // north
-  // Standstill with GPS noise keeps the heading.
-  yaw = h.update(0.5, {3.9, 9.7});
-  ASSERT_TRUE(yaw);
-  EXPECT_NEAR(*yaw, M_PI / 2, 1e-9);
-  // South-west.
-  yaw = h.update(1.0, {-6.5, 0.0});
-  ASSERT_TRUE(yaw);
-  EXPECT_NEAR(*yaw, std::atan2(-10.0, -10.0), 1e-9);
-}
-
-TEST(HeadingEstimator, TimeGoingBackwardsStartsOver) {
-  HeadingEstimator h;
-  h.update(10.0, {0.0, 0.0});
-  ASSERT_TRUE(h.update(10.5, {10.0, 0.0}));
-  EXPECT_FALSE(h.update(1.0, {0.0, 0.0}));  // bag played again
-  // A gap longer than max_gap_s re-anchors without a heading across the gap...
-  EXPECT_FALSE(h.update(20.0, {100.0, 100.0}));
-  // ...and the next fix gives one.
-  auto yaw = h.update(20.5, {100.0, 90.0});
-  ASSERT_TRUE(yaw);
-  EXPECT_NEAR(*yaw, -M_PI / 2, 1e-9);
-}
-
 TEST(GantryTable, ShippedTableHasTheCorridorsGantries) {
   LocalMapFrame frame;
   const auto table = GantryTable::load(kData + "/gantries.csv", frame);
   ASSERT_EQ(table.gantries().size(), 67u);
   int east = 0;
   for (const auto& g : table.gantries()) {
-    east += g.direction == TravelDirection::kEast;
+    east += g.direction == gps2vsl::Direction::East;
     EXPECT_GE(g.mile_marker, 53.0);
     EXPECT_LE(g.mile_marker, 70.5);
     // Every gantry within ~15 km of the corridor origin.
@@ -93,7 +62,7 @@ TEST(GantryTable, ShippedTableHasTheCorridorsGantries) {
   // gps2vsl's table gave its longitude as -86.60511.
   const Gantry* g21 = table.find(21);
   ASSERT_NE(g21, nullptr);
-  EXPECT_EQ(g21->direction, TravelDirection::kEast);
+  EXPECT_EQ(g21->direction, gps2vsl::Direction::East);
   EXPECT_NEAR(g21->latitude_deg, 36.0007096, 1e-7);
   EXPECT_NEAR(g21->longitude_deg, -86.60511, 2e-4);
   EXPECT_EQ(table.find(999), nullptr);
@@ -103,16 +72,16 @@ TEST(GantryTable, NearFiltersByDirectionAndSortsByDistance) {
   LocalMapFrame frame;
   const auto table = GantryTable::load(kData + "/gantries.csv", frame);
   const Gantry* g21 = table.find(21);
-  const auto east = table.near(g21->map_m + Eigen::Vector3d(100, 0, 0), 1500.0, TravelDirection::kEast);
+  const auto east = table.near(g21->map_m + Eigen::Vector3d(100, 0, 0), 1500.0, gps2vsl::Direction::East);
   ASSERT_GE(east.size(), 2u);
   EXPECT_EQ(east.front()->vsl_id, 21);
   for (size_t i = 1; i < east.size(); ++i) {
-    EXPECT_EQ(east[i]->direction, TravelDirection::kEast);
+    EXPECT_EQ(east[i]->direction, gps2vsl::Direction::East);
     EXPECT_LE((east[i - 1]->map_m - g21->map_m).norm() - 100.0, (east[i]->map_m - g21->map_m).norm() + 100.0);
   }
-  const auto both = table.near(g21->map_m, 1500.0, TravelDirection::kUnknown);
+  const auto both = table.near(g21->map_m, 1500.0, gps2vsl::Direction::Unknown);
   EXPECT_GT(both.size(), east.size());  // the westbound gantries across the median
-  EXPECT_TRUE(table.near(Eigen::Vector3d(1e6, 0, 0), 1500.0, TravelDirection::kUnknown).empty());
+  EXPECT_TRUE(table.near(Eigen::Vector3d(1e6, 0, 0), 1500.0, gps2vsl::Direction::Unknown).empty());
 }
 
 TEST(GantryTable, MalformedInputNamesTheLine) {
@@ -214,7 +183,7 @@ TEST_F(DriveSceneTest, GantriesNearTheCarShowTheirLimits) {
   VslInput vsl;
   vsl.t_s = 40.0;
   vsl.in_corridor = true;
-  vsl.direction = TravelDirection::kEast;
+  vsl.direction = gps2vsl::Direction::East;
   vsl.gantry_id = 21;
   vsl.posted_limit_mph = 55.0;
   vsl.valid = true;
@@ -237,7 +206,7 @@ TEST_F(DriveSceneTest, GantriesNearTheCarShowTheirLimits) {
   for (const auto& m : ms) {
     const Gantry* g = scene_.gantryTable().find(m.id);
     ASSERT_NE(g, nullptr);
-    EXPECT_EQ(g->direction, TravelDirection::kEast);  // only the carriageway the car is on
+    EXPECT_EQ(g->direction, gps2vsl::Direction::East);  // only the carriageway the car is on
   }
   // An invalid (stale) limit of the relevant gantry is shown grey.
   vsl.valid = false;
@@ -291,6 +260,101 @@ TEST_F(DriveSceneTest, FullSceneHasEveryPart) {
   EXPECT_EQ(road->points_m.size() % 6, 0u);
   // The ribbon is road_width_m wide: the two edge points of a segment start are 16 m apart.
   EXPECT_NEAR((road->points_m[0] - road->points_m[1]).norm(), 16.0, 1e-9);
+}
+
+// The paper's rule by hand, with a 1 mph tolerance written here (not read from the code).
+TEST(PaperRule, EgoSpeedAgainstThePostedLimit) {
+  const double limit_mps = 55 * 0.44704, tol_mps = 0.44704;
+  EXPECT_EQ(paperMode(limit_mps - 2.0, limit_mps, true, tol_mps), PaperMode::kCbf);
+  EXPECT_EQ(paperMode(limit_mps - 0.4, limit_mps, true, tol_mps), PaperMode::kVsl);
+  EXPECT_EQ(paperMode(limit_mps, limit_mps, true, tol_mps), PaperMode::kVsl);
+  EXPECT_EQ(paperMode(limit_mps + 0.4, limit_mps, true, tol_mps), PaperMode::kVsl);
+  EXPECT_EQ(paperMode(limit_mps + 0.5, limit_mps, true, tol_mps), PaperMode::kMiddleway);
+  EXPECT_EQ(paperMode(limit_mps, limit_mps, false, tol_mps), PaperMode::kNone);
+  EXPECT_EQ(paperMode(NAN, limit_mps, true, tol_mps), PaperMode::kNone);
+  EXPECT_STREQ(paperModeName(PaperMode::kMiddleway), "Middleway-Mode");
+}
+
+// The paper's figures: CBF red, VSL green, Middleway purple (dominant channel by hand).
+TEST(Palette, ModesInThePapersColours) {
+  const Rgba cbf = modeColor(4), vsl = modeColor(2), mw = modeColor(3);
+  EXPECT_GT(cbf.r, 0.8f);
+  EXPECT_LT(cbf.g, 0.2f);
+  EXPECT_LT(cbf.b, 0.2f);
+  EXPECT_GT(vsl.g, 0.6f);
+  EXPECT_LT(vsl.r, 0.2f);
+  EXPECT_LT(vsl.b, 0.3f);
+  EXPECT_GT(mw.r, 0.4f);
+  EXPECT_GT(mw.b, 0.6f);
+  EXPECT_LT(mw.g, 0.3f);
+  EXPECT_EQ(paperModeColor(PaperMode::kCbf), cbf);
+  EXPECT_EQ(paperModeColor(PaperMode::kVsl), vsl);
+  EXPECT_EQ(paperModeColor(PaperMode::kMiddleway), mw);
+}
+
+TEST_F(DriveSceneTest, PanelShowsThePapersRuleAndHoldBack) {
+  ControllerInput c;
+  c.mode = 4;  // the barrier binds...
+  c.engaged = true;
+  c.v_ego_mps = 26.8224 + 1.0;  // ...while the car is 1 m/s above the 60 mph limit
+  c.v_vsl_mps = 26.8224;
+  c.vsl_valid = true;
+  c.v_des_mps = 27.0;
+  c.hold_back = true;
+  c.hold_back_reason = "lead data stale (0.8 s)";
+  const std::string text = DriveScene::panelText(c, 0.44704);
+  EXPECT_EQ(text.substr(0, 31), "CBF\npaper rule: Middleway-Mode\n");
+  EXPECT_NE(text.find("\nHOLD BACK: lead data stale (0.8 s)"), std::string::npos);
+  // without the tolerance the rule is left out
+  EXPECT_EQ(DriveScene::panelText(c).substr(0, 10), "CBF\nv_vsl ");
+}
+
+TEST_F(DriveSceneTest, ForwardCollisionWarningCannotBeMissed) {
+  ControllerInput c;
+  c.engaged = true;
+  scene_.setController(c);
+  EXPECT_TRUE(scene_.warningMarkers().empty());
+  EXPECT_EQ(countNs(scene_.markers(), "fcw"), 0);
+  c.fcw = true;
+  c.fcw_reason = "barrier asks -6.2 m/s2, the car can -3.5";
+  scene_.setController(c);
+  const auto ms = scene_.markers();
+  const MarkerSpec* text = findMarker(ms, "fcw", 0);
+  const MarkerSpec* wall = findMarker(ms, "fcw", 1);
+  ASSERT_NE(text, nullptr);
+  ASSERT_NE(wall, nullptr);
+  EXPECT_EQ(text->text, "BRAKE! TAKE OVER\nbarrier asks -6.2 m/s2, the car can -3.5");
+  EXPECT_EQ(text->color, colors::kFcw);
+  // larger than any other text of the scene (the panel's 1.5 m, the gantries' 3 m)
+  EXPECT_GE(text->scale_m.z(), 4.0);
+  // the wall ahead of the car's front (rear axle + 3.6 m), across the whole road
+  EXPECT_EQ(wall->frame_id, "base_link");
+  EXPECT_GT(wall->position_m.x(), 3.6);
+  EXPECT_GE(wall->scale_m.y(), scene_.config().road_width_m);
+  c.hold_back = true;
+  scene_.setController(c);
+  EXPECT_EQ(countNs(scene_.warningMarkers(), "hold_back"), 1);
+}
+
+TEST(DriveMarkersConfig, RefusesNonFiniteAndOutOfRange) {
+  EXPECT_TRUE(DriveMarkersConfig{}.validate().ok());
+  const double kNan = std::numeric_limits<double>::quiet_NaN(), kInf = std::numeric_limits<double>::infinity();
+  for (double bad : {kNan, kInf, -kInf, -1.0, 0.0, 1e9}) {
+    DriveMarkersConfig c;
+    c.rate_hz = bad;
+    const auto check = c.validate();
+    EXPECT_FALSE(check.ok()) << bad;
+    EXPECT_NE(check.message().find("rate_hz"), std::string::npos);
+    DriveMarkersConfig g;
+    g.scene.gantry_radius_m = bad;
+    EXPECT_FALSE(g.validate().ok()) << bad;
+  }
+  DriveMarkersConfig lat;
+  lat.origin_latitude_deg = 91.0;
+  EXPECT_NE(lat.validate().message().find("origin_latitude_deg"), std::string::npos);
+  DriveMarkersConfig frame;
+  frame.scene.map_frame = "";
+  EXPECT_FALSE(frame.validate().ok());
 }
 
 int main(int argc, char** argv) {

@@ -22,11 +22,12 @@ MPH = 3600.0 / 1609.344
 FASTER = (0.10, 0.80, 0.25, 0.9)
 SLOWER = (0.20, 0.45, 1.00, 0.9)
 LEAD = (1.00, 0.10, 0.80, 1.0)
-ACTIVE_GANTRY = (0.90, 0.10, 0.10, 1.0)
+ACTIVE_GANTRY = (0.95, 0.85, 0.10, 1.0)
 OTHER_GANTRY = (0.60, 0.60, 0.60, 1.0)
 MODE_NAMES = ["Disengaged", "Normal", "VSL", "Middleway", "CBF"]
 FRAMES = {"tracks": "radar", "track_labels": "radar", "lead": "radar", "gantries": "map",
-          "gantry_labels": "map", "road": "map", "ego": "base_link", "panel": "base_link"}
+          "gantry_labels": "map", "road": "map", "ego": "base_link", "panel": "base_link",
+          "fcw": "base_link", "hold_back": "base_link"}
 
 
 def rgba(m):
@@ -39,12 +40,26 @@ def speed_line(name, v, valid):
     return f"{name:<5} {v:.1f} m/s  {v * MPH:.0f} mph"
 
 
+def paper_rule(s):
+    """The paper's mode by hand: ego speed against the posted limit, 1 mph tolerance."""
+    tol = 0.44704
+    if not s.vsl_valid or not math.isfinite(s.v_vsl_mps):
+        return "--"
+    if s.v_ego_mps < s.v_vsl_mps - tol:
+        return "CBF-Mode"
+    return "Middleway-Mode" if s.v_ego_mps > s.v_vsl_mps + tol else "VSL-Mode"
+
+
 def panel_text(s):
     text = MODE_NAMES[s.mode]
     if s.mode != 0 and not s.engaged:
         text += " (not engaged)"
-    return "\n".join([text, speed_line("v_vsl", s.v_vsl_mps, s.vsl_valid), speed_line("v_pr", s.v_pr_mps, s.v_pr_valid),
-                      speed_line("v_des", s.v_des_mps, True), speed_line("v", s.v_ego_mps, True)])
+    lines = [text] + (["paper rule: " + paper_rule(s)] if s.engaged else [])
+    lines += [speed_line("v_vsl", s.v_vsl_mps, s.vsl_valid), speed_line("v_pr", s.v_pr_mps, s.v_pr_valid),
+              speed_line("v_des", s.v_des_mps, True), speed_line("v", s.v_ego_mps, True)]
+    if s.hold_back:
+        lines.append("HOLD BACK: " + (s.hold_back_reason or "lead data"))
+    return "\n".join(lines)
 
 
 class DriveMarkersFromBag(unittest.TestCase):
@@ -52,6 +67,7 @@ class DriveMarkersFromBag(unittest.TestCase):
     def setUpClass(cls):
         bag_path = [a for a in sys.argv[1:] if a.endswith(".bag")][0]
         cls.cycles, cls.ego, cls.lead, cls.vsl, cls.panels, cls.fixes = {}, [], {}, [], {}, []
+        cls.fcw_texts = set()
         with rosbag.Bag(bag_path) as bag:
             for topic, msg, _ in bag.read_messages():
                 t = msg.header.stamp.to_sec()
@@ -67,6 +83,8 @@ class DriveMarkersFromBag(unittest.TestCase):
                     cls.vsl.append(msg)
                 elif topic == "/middleway/state":
                     cls.panels.setdefault(panel_text(msg), set()).add(msg.mode)
+                    if msg.fcw:
+                        cls.fcw_texts.add("BRAKE! TAKE OVER\n" + msg.fcw_reason)
                 elif topic == "/gps/fix":
                     cls.fixes.append((t, msg.latitude, msg.longitude))
         cls.end_s = max(t for t, _ in cls.ego)
@@ -165,6 +183,24 @@ class DriveMarkersFromBag(unittest.TestCase):
                 self.assertIn(mode, self.panels[m.text])
                 seen_modes.add(mode)
         self.assertEqual(seen_modes, {0, 1, 2, 3, 4})
+
+    def test_forward_collision_warning_is_shown_while_the_bag_warns(self):
+        """The bag warns for 0.55 s at the cut-in (40 s): the red text and wall appear with a
+        reason the bag gave, and in no array outside the warning."""
+        self.assertTrue(self.fcw_texts, "the scene bag has a forward-collision warning")
+        shown = 0
+        for _, a in self.arrays:
+            fcw = [m for m in a.markers if m.ns == "fcw"]
+            panel = [m for m in a.markers if m.ns == "panel"]
+            if not fcw:
+                continue
+            shown += 1
+            self.assertEqual(len(fcw), 2)  # the text and the wall
+            text = [m for m in fcw if m.type == Marker.TEXT_VIEW_FACING][0]
+            self.assertIn(text.text, self.fcw_texts)
+            self.assertEqual(rgba(text), (1.0, 0.0, 0.0, 1.0))
+            self.assertTrue(panel and panel[0].text.startswith("CBF"))  # the barrier binds then
+        self.assertGreaterEqual(shown, 2)  # 0.55 s at 10 Hz, whatever the timer's phase
 
     def test_gantries_show_their_posted_limits(self):
         active_seen = set()

@@ -21,11 +21,26 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include "vsl_viz/drive_scene.h"
-#include "vsl_viz/heading_estimator.h"
-#include "vsl_viz/local_map_frame.h"
+#include <gps2vsl/heading.hpp>
+#include <middleway_common/ros_params.h>
+
+#include "vsl_viz/core/drive_markers_config.h"
+#include "vsl_viz/core/drive_scene.h"
+#include "vsl_viz/core/local_map_frame.h"
 
 namespace vsl_viz {
+
+using middleway_controller::MiddlewayState;
+// The core's mode numbers are the message's (one definition: the controller's Mode).
+static_assert(static_cast<uint8_t>(Mode::kDisengaged) == MiddlewayState::MODE_DISENGAGED &&
+                  static_cast<uint8_t>(Mode::kNormal) == MiddlewayState::MODE_NORMAL &&
+                  static_cast<uint8_t>(Mode::kVsl) == MiddlewayState::MODE_VSL &&
+                  static_cast<uint8_t>(Mode::kMiddleway) == MiddlewayState::MODE_MIDDLEWAY &&
+                  static_cast<uint8_t>(Mode::kCbf) == MiddlewayState::MODE_CBF,
+              "middleway_controller::Mode differs from MiddlewayState MODE_*");
+static_assert(static_cast<uint8_t>(gps2vsl::Direction::East) == gps2vsl::VslState::DIRECTION_EAST &&
+                  static_cast<uint8_t>(gps2vsl::Direction::West) == gps2vsl::VslState::DIRECTION_WEST,
+              "gps2vsl::Direction differs from VslState DIRECTION_*");
 
 namespace {
 
@@ -96,42 +111,55 @@ class DriveMarkersNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
 
+    DriveMarkersConfig cfg;
+    middleway::ParamReader reader(pnh);
+    reader.get("gantry_table", cfg.gantry_table);
+    reader.get("mile_marker_line", cfg.mile_marker_line);
+    reader.get("origin_latitude_deg", cfg.origin_latitude_deg);
+    reader.get("origin_longitude_deg", cfg.origin_longitude_deg);
+    reader.get("radar_x_m", cfg.radar_x_m);
+    reader.get("radar_y_m", cfg.radar_y_m);
+    reader.get("radar_z_m", cfg.radar_z_m);
+    reader.get("publish_tf", cfg.publish_tf);
+    reader.get("rate_hz", cfg.rate_hz);
+    reader.get("map_frame", cfg.scene.map_frame);
+    reader.get("base_frame", cfg.scene.base_frame);
+    reader.get("radar_frame", cfg.scene.radar_frame);
+    reader.get("gantry_radius_m", cfg.scene.gantry_radius_m);
+    reader.get("road_radius_m", cfg.scene.road_radius_m);
+    // Not a parameter: the message's definition of the paper's rule.
+    cfg.scene.paper_rule_tolerance_mps = MiddlewayState::PAPER_RULE_TOLERANCE_MPS;
+    reader.warnUnknown();
+    if (!middleway::acceptOrFailStart("vsl_viz/drive_markers", reader, cfg.validate())) return;
+
     // The corridor's tables are gps2vsl's (the one copy the whole stack reads).
     const std::string corridor_data = ros::package::getPath("gps2vsl") + "/data";
-    const std::string gantry_path = pnh.param<std::string>("gantry_table", corridor_data + "/gantries.csv");
-    const std::string road_path = pnh.param<std::string>("mile_marker_line", corridor_data + "/mm_locations.csv");
-    const double origin_lat = pnh.param("origin_latitude_deg", kCorridorOriginLatitudeDeg);
-    const double origin_lon = pnh.param("origin_longitude_deg", kCorridorOriginLongitudeDeg);
-    map_frame_ = std::make_unique<LocalMapFrame>(origin_lat, origin_lon);
-
-    DriveScene::Config config;
-    config.map_frame = pnh.param<std::string>("map_frame", config.map_frame);
-    config.base_frame = pnh.param<std::string>("base_frame", config.base_frame);
-    config.radar_frame = pnh.param<std::string>("radar_frame", config.radar_frame);
-    config.gantry_radius_m = pnh.param("gantry_radius_m", config.gantry_radius_m);
-    config.road_radius_m = pnh.param("road_radius_m", config.road_radius_m);
+    const std::string gantry_path = cfg.gantry_table.empty() ? corridor_data + "/gantries.csv" : cfg.gantry_table;
+    const std::string road_path =
+        cfg.mile_marker_line.empty() ? corridor_data + "/mm_locations.csv" : cfg.mile_marker_line;
+    map_frame_ = std::make_unique<LocalMapFrame>(cfg.origin_latitude_deg, cfg.origin_longitude_deg);
     try {
-      scene_ = std::make_unique<DriveScene>(config, GantryTable::load(gantry_path, *map_frame_),
+      scene_ = std::make_unique<DriveScene>(cfg.scene, GantryTable::load(gantry_path, *map_frame_),
                                             MileMarkerLine::load(road_path, *map_frame_));
     } catch (const std::exception& e) {
-      NODELET_FATAL("vsl_viz: %s", e.what());
-      throw;
+      middleway::failStart(std::string("vsl_viz/drive_markers: ") + e.what());
+      return;
     }
+    const DriveScene::Config& config = scene_->config();
     NODELET_INFO("vsl_viz: %zu gantries from %s; map origin %.7f, %.7f", scene_->gantryTable().gantries().size(),
-                 gantry_path.c_str(), origin_lat, origin_lon);
+                 gantry_path.c_str(), cfg.origin_latitude_deg, cfg.origin_longitude_deg);
 
-    // base_link -> radar: the radar behind the front bumper (RAV4: rear axle to bumper ~3.6 m).
     geometry_msgs::TransformStamped radar;
     radar.header.stamp = ros::Time(0);
     radar.header.frame_id = config.base_frame;
     radar.child_frame_id = config.radar_frame;
-    radar.transform.translation.x = pnh.param("radar_x_m", 3.6);
-    radar.transform.translation.y = pnh.param("radar_y_m", 0.0);
-    radar.transform.translation.z = pnh.param("radar_z_m", 0.5);
+    radar.transform.translation.x = cfg.radar_x_m;
+    radar.transform.translation.y = cfg.radar_y_m;
+    radar.transform.translation.z = cfg.radar_z_m;
     radar.transform.rotation = yawQuaternion(0.0);
     static_broadcaster_.sendTransform(radar);
 
-    publish_tf_ = pnh.param("publish_tf", true);
+    publish_tf_ = cfg.publish_tf;
     publisher_ = nh.advertise<visualization_msgs::MarkerArray>("vsl_viz/markers", 2);
     subscribers_.push_back(nh.subscribe("car/radar/tracks", 5, &DriveMarkersNodelet::onRadar, this));
     subscribers_.push_back(nh.subscribe("car/state", 5, &DriveMarkersNodelet::onState, this));
@@ -139,8 +167,7 @@ class DriveMarkersNodelet : public nodelet::Nodelet {
     subscribers_.push_back(nh.subscribe("vsl/state", 5, &DriveMarkersNodelet::onVsl, this));
     subscribers_.push_back(nh.subscribe("middleway/state", 5, &DriveMarkersNodelet::onController, this));
     subscribers_.push_back(nh.subscribe("gps/fix", 5, &DriveMarkersNodelet::onFix, this));
-    const double rate_hz = pnh.param("rate_hz", 10.0);
-    timer_ = nh.createTimer(ros::Duration(1.0 / std::max(rate_hz, 0.1)), &DriveMarkersNodelet::onTimer, this);
+    timer_ = nh.createTimer(ros::Duration(1.0 / cfg.rate_hz), &DriveMarkersNodelet::onTimer, this);
   }
 
   void onRadar(const can_to_ros::RadarTracks::ConstPtr& msg) {
@@ -174,9 +201,9 @@ class DriveMarkersNodelet : public nodelet::Nodelet {
     VslInput in;
     in.t_s = msg->header.stamp.toSec();
     in.in_corridor = msg->in_corridor;
-    in.direction = msg->direction == gps2vsl::VslState::DIRECTION_EAST   ? TravelDirection::kEast
-                   : msg->direction == gps2vsl::VslState::DIRECTION_WEST ? TravelDirection::kWest
-                                                                         : TravelDirection::kUnknown;
+    in.direction = msg->direction == gps2vsl::VslState::DIRECTION_EAST   ? gps2vsl::Direction::East
+                   : msg->direction == gps2vsl::VslState::DIRECTION_WEST ? gps2vsl::Direction::West
+                                                                         : gps2vsl::Direction::Unknown;
     in.gantry_id = msg->gantry_id;
     in.posted_limit_mph = msg->posted_limit_mph;
     in.valid = msg->valid;
@@ -185,7 +212,7 @@ class DriveMarkersNodelet : public nodelet::Nodelet {
     scene_->setVsl(in);
   }
 
-  void onController(const middleway_controller::MiddlewayState::ConstPtr& msg) {
+  void onController(const MiddlewayState::ConstPtr& msg) {
     ControllerInput in;
     in.t_s = msg->header.stamp.toSec();
     in.mode = msg->mode;
@@ -196,6 +223,10 @@ class DriveMarkersNodelet : public nodelet::Nodelet {
     in.v_vsl_mps = msg->v_vsl_mps;
     in.vsl_valid = msg->vsl_valid;
     in.v_des_mps = msg->v_des_mps;
+    in.fcw = msg->fcw;
+    in.fcw_reason = msg->fcw_reason;
+    in.hold_back = msg->hold_back;
+    in.hold_back_reason = msg->hold_back_reason;
     std::lock_guard<std::mutex> lock(mutex_);
     scene_->setController(in);
     have_data_ = true;
@@ -209,9 +240,13 @@ class DriveMarkersNodelet : public nodelet::Nodelet {
     const double t_s = msg->header.stamp.toSec();
     const Eigen::Vector3d map_m = map_frame_->toMap(msg->latitude, msg->longitude);
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto yaw_rad = heading_.update(t_s, map_m.head<2>());
-    if (!yaw_rad) return;  // no heading until the car has moved
-    scene_->setPose({t_s, map_m, *yaw_rad});
+    if (t_s < last_fix_t_s_) heading_.reset();  // a bag played again: the old heading is not ours
+    last_fix_t_s_ = t_s;
+    heading_.update({msg->latitude, msg->longitude});
+    if (!heading_.valid()) return;  // no heading until the car has moved
+    // gps2vsl's heading is clockwise from north; the map frame's yaw counter-clockwise from east.
+    const double yaw_rad = M_PI / 2.0 - heading_.heading_rad();
+    scene_->setPose({t_s, map_m, yaw_rad});
     have_data_ = true;
     if (!publish_tf_) return;
     geometry_msgs::TransformStamped tf;
@@ -221,7 +256,7 @@ class DriveMarkersNodelet : public nodelet::Nodelet {
     tf.transform.translation.x = map_m.x();
     tf.transform.translation.y = map_m.y();
     tf.transform.translation.z = 0.0;
-    tf.transform.rotation = yawQuaternion(*yaw_rad);
+    tf.transform.rotation = yawQuaternion(yaw_rad);
     broadcaster_.sendTransform(tf);
   }
 
@@ -242,7 +277,8 @@ class DriveMarkersNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   std::unique_ptr<LocalMapFrame> map_frame_;
   std::unique_ptr<DriveScene> scene_;
-  HeadingEstimator heading_;
+  gps2vsl::HeadingEstimator heading_;
+  double last_fix_t_s_ = -1.0;
   bool have_data_ = false;
   bool publish_tf_ = true;
   ros::Publisher publisher_;

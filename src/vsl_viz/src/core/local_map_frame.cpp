@@ -1,4 +1,4 @@
-#include "vsl_viz/local_map_frame.h"
+#include "vsl_viz/core/local_map_frame.h"
 
 namespace vsl_viz {
 

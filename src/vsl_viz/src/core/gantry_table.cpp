@@ -1,4 +1,4 @@
-#include "vsl_viz/gantry_table.h"
+#include "vsl_viz/core/gantry_table.h"
 
 #include <gps2vsl/corridor.hpp>
 
@@ -30,7 +30,7 @@ GantryTable GantryTable::fromCsv(const std::string& csv_text, const LocalMapFram
   for (const auto& src : map.all()) {
     Gantry g;
     g.vsl_id = src.id;
-    g.direction = src.direction == gps2vsl::Direction::East ? TravelDirection::kEast : TravelDirection::kWest;
+    g.direction = src.direction == gps2vsl::Direction::East ? gps2vsl::Direction::East : gps2vsl::Direction::West;
     g.mile_marker = src.mile_marker;
     g.latitude_deg = src.position.lat_deg;
     g.longitude_deg = src.position.lon_deg;
@@ -56,10 +56,10 @@ const Gantry* GantryTable::find(int vsl_id) const {
 }
 
 std::vector<const Gantry*> GantryTable::near(const Eigen::Vector3d& car_map_m, double radius_m,
-                                             TravelDirection direction) const {
+                                             gps2vsl::Direction direction) const {
   std::vector<std::pair<double, const Gantry*>> found;
   for (const auto& g : gantries_) {
-    if (direction != TravelDirection::kUnknown && g.direction != direction) continue;
+    if (direction != gps2vsl::Direction::Unknown && g.direction != direction) continue;
     const double d_m = (g.map_m - car_map_m).head<2>().norm();
     if (d_m <= radius_m) found.emplace_back(d_m, &g);
   }

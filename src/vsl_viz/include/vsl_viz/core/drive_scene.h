@@ -12,35 +12,15 @@
 
 #include <Eigen/Core>
 
-#include "vsl_viz/gantry_table.h"
+#include <middleway_common/param_check.h>
+#include <middleway_common/units.h>
+
+#include "vsl_viz/core/gantry_table.h"
+#include "vsl_viz/core/palette.h"
 
 namespace vsl_viz {
 
-constexpr double kMphPerMps = 3600.0 / 1609.344;
-inline double toMph(double v_mps) { return v_mps * kMphPerMps; }
-
-struct Rgba {
-  float r = 1.0f, g = 1.0f, b = 1.0f, a = 1.0f;
-  bool operator==(const Rgba& o) const { return r == o.r && g == o.g && b == o.b && a == o.a; }
-};
-
-// The palette, shared with the post-drive report (vsl_viz/report.py uses the same colours).
-namespace colors {
-constexpr Rgba kFasterTrack{0.10f, 0.80f, 0.25f, 0.9f};  // faster than ego: counts for v_pr
-constexpr Rgba kSlowerTrack{0.20f, 0.45f, 1.00f, 0.9f};
-constexpr Rgba kLead{1.00f, 0.10f, 0.80f, 1.0f};
-constexpr Rgba kLeadBox{1.00f, 0.10f, 0.80f, 0.35f};
-constexpr Rgba kActiveGantry{0.90f, 0.10f, 0.10f, 1.0f};  // the gantry whose limit applies
-constexpr Rgba kOtherGantry{0.60f, 0.60f, 0.60f, 1.0f};
-constexpr Rgba kEgo{0.95f, 0.95f, 0.95f, 1.0f};
-constexpr Rgba kRoad{0.22f, 0.22f, 0.25f, 1.0f};
-constexpr Rgba kLabel{1.00f, 1.00f, 1.00f, 1.0f};
-}  // namespace colors
-
-// Mode numbers as middleway_controller/MiddlewayState.
-enum class ControlMode : uint8_t { kDisengaged = 0, kNormal = 1, kVsl = 2, kMiddleway = 3, kCbf = 4 };
-std::string modeName(uint8_t mode);  // "Disengaged", "Normal", ... "mode 7" for unknown numbers
-Rgba modeColor(uint8_t mode);
+inline double toMph(double v_mps) { return v_mps * middleway::units::kMphPerMps; }
 
 enum class MarkerShape { kCube, kText, kLineStrip, kTriangleList };
 
@@ -79,7 +59,7 @@ struct LeadInput {
 struct VslInput {
   double t_s = 0.0;
   bool in_corridor = false;
-  TravelDirection direction = TravelDirection::kUnknown;
+  gps2vsl::Direction direction = gps2vsl::Direction::Unknown;
   int gantry_id = -1;
   double posted_limit_mph = 0.0;  // NaN when unknown
   bool valid = false;
@@ -95,6 +75,10 @@ struct ControllerInput {
   double v_vsl_mps = 0.0;
   bool vsl_valid = false;
   double v_des_mps = 0.0;
+  bool fcw = false;  // forward-collision warning / take-over request
+  std::string fcw_reason;
+  bool hold_back = false;  // stale or missing lead data: not accelerating (not the barrier)
+  std::string hold_back_reason;
 };
 struct CarPose {
   double t_s = 0.0;
@@ -118,6 +102,17 @@ class DriveScene {
     double ego_length_m = 4.6, ego_width_m = 1.86, ego_height_m = 1.7;
     double ego_center_x_m = 1.33;  // 0.97 m rear overhang
     Eigen::Vector3d panel_offset_m{35.0, 15.0, 7.0};  // beside the road, ahead left of the car, in base_link
+    // The warning, in base_link: a text above the road ahead, the driver's line of sight in the
+    // chase view, and a red wall across the lane in front of the car.
+    Eigen::Vector3d fcw_text_offset_m{25.0, 0.0, 9.0};
+    double fcw_text_height_m = 4.0;
+    double fcw_wall_ahead_m = 12.0;  // from base_link (the car's front is at ~3.6 m)
+    // The paper's rule needs the tolerance of middleway_controller/MiddlewayState
+    // (PAPER_RULE_TOLERANCE_MPS, set by the ROS layer); without it the panel leaves the rule out.
+    std::optional<double> paper_rule_tolerance_mps;
+
+    // Violations of the ranges (finite sizes and distances, positive where a size).
+    middleway::ParamCheck validate() const;
   };
 
   DriveScene(Config config, GantryTable gantries, MileMarkerLine road);
@@ -140,13 +135,16 @@ class DriveScene {
   std::vector<MarkerSpec> roadMarkers() const;
   MarkerSpec egoMarker() const;
   std::optional<MarkerSpec> panelMarker() const;
+  // The forward-collision warning (text and wall) and the hold-back notice; empty without.
+  std::vector<MarkerSpec> warningMarkers() const;
 
   // The index of the valid radar track the lead is (nearest within the gates), -1 when none.
   int leadTrackIndex() const;
 
   static std::string trackLabel(double track_speed_mps);             // "62 mph"
   static std::string gantryLabel(int vsl_id, double limit_mph, bool active, double seen_age_s);
-  static std::string panelText(const ControllerInput& c);
+  // The controller's mode, speeds, the paper's mode (with a tolerance) and the hold-back notice.
+  static std::string panelText(const ControllerInput& c, std::optional<double> paper_rule_tolerance_mps = {});
 
   const Config& config() const { return config_; }
   const GantryTable& gantryTable() const { return gantries_; }

@@ -1,4 +1,4 @@
-#include "vsl_viz/drive_scene.h"
+#include "vsl_viz/core/drive_scene.h"
 
 #include <cmath>
 #include <cstdio>
@@ -60,26 +60,17 @@ MarkerSpec cube(const std::string& ns, int id, const std::string& frame, double 
 
 }  // namespace
 
-std::string modeName(uint8_t mode) {
-  switch (static_cast<ControlMode>(mode)) {
-    case ControlMode::kDisengaged: return "Disengaged";
-    case ControlMode::kNormal: return "Normal";
-    case ControlMode::kVsl: return "VSL";
-    case ControlMode::kMiddleway: return "Middleway";
-    case ControlMode::kCbf: return "CBF";
-  }
-  return "mode " + std::to_string(static_cast<int>(mode));
-}
-
-Rgba modeColor(uint8_t mode) {
-  switch (static_cast<ControlMode>(mode)) {
-    case ControlMode::kDisengaged: return {0.60f, 0.60f, 0.60f, 1.0f};
-    case ControlMode::kNormal: return {0.35f, 0.60f, 1.00f, 1.0f};
-    case ControlMode::kVsl: return {1.00f, 0.35f, 0.30f, 1.0f};
-    case ControlMode::kMiddleway: return {0.30f, 0.90f, 0.40f, 1.0f};
-    case ControlMode::kCbf: return {1.00f, 0.60f, 0.10f, 1.0f};
-  }
-  return {1.0f, 1.0f, 1.0f, 1.0f};
+middleway::ParamCheck DriveScene::Config::validate() const {
+  middleway::ParamCheck check;
+  check.above("gantry_radius_m", gantry_radius_m, 0.0, 20000.0)
+      .above("road_radius_m", road_radius_m, 0.0, 20000.0)
+      .above("road_width_m", road_width_m, 0.0, 100.0)
+      .above("lead_gate_long_m", lead_gate_long_m, 0.0, 50.0)
+      .above("lead_gate_lat_m", lead_gate_lat_m, 0.0, 20.0);
+  check.require(!map_frame.empty() && !base_frame.empty() && !radar_frame.empty(),
+                "parameters 'map_frame', 'base_frame', 'radar_frame' must not be empty");
+  if (paper_rule_tolerance_mps) check.range("paper_rule_tolerance_mps", *paper_rule_tolerance_mps, 0.0, 5.0);
+  return check;
 }
 
 DriveScene::DriveScene(Config config, GantryTable gantries, MileMarkerLine road)
@@ -102,13 +93,18 @@ std::string DriveScene::gantryLabel(int vsl_id, double limit_mph, bool active, d
   return s;
 }
 
-std::string DriveScene::panelText(const ControllerInput& c) {
+std::string DriveScene::panelText(const ControllerInput& c, std::optional<double> paper_rule_tolerance_mps) {
   std::string s = modeName(c.mode);
-  if (c.mode != static_cast<uint8_t>(ControlMode::kDisengaged) && !c.engaged) s += " (not engaged)";
+  if (c.mode != static_cast<uint8_t>(Mode::kDisengaged) && !c.engaged) s += " (not engaged)";
+  if (paper_rule_tolerance_mps && c.engaged) {
+    s += std::string("\npaper rule: ") +
+         paperModeName(paperMode(c.v_ego_mps, c.v_vsl_mps, c.vsl_valid, *paper_rule_tolerance_mps));
+  }
   s += "\n" + speedLine("v_vsl", c.v_vsl_mps, c.vsl_valid);
   s += "\n" + speedLine("v_pr", c.v_pr_mps, c.v_pr_valid);
   s += "\n" + speedLine("v_des", c.v_des_mps, true);
   s += "\n" + speedLine("v", c.v_ego_mps, true);
+  if (c.hold_back) s += "\nHOLD BACK: " + (c.hold_back_reason.empty() ? std::string("lead data") : c.hold_back_reason);
   return s;
 }
 
@@ -168,7 +164,7 @@ std::vector<MarkerSpec> DriveScene::leadMarkers() const {
 std::vector<MarkerSpec> DriveScene::gantryMarkers() const {
   std::vector<MarkerSpec> out;
   if (!pose_) return out;
-  const TravelDirection direction = vsl_ ? vsl_->direction : TravelDirection::kUnknown;
+  const gps2vsl::Direction direction = vsl_ ? vsl_->direction : gps2vsl::Direction::Unknown;
   for (const Gantry* g : gantries_.near(pose_->map_m, config_.gantry_radius_m, direction)) {
     const bool active = vsl_ && vsl_->gantry_id == g->vsl_id;
     double limit_mph = std::numeric_limits<double>::quiet_NaN();
@@ -228,7 +224,29 @@ MarkerSpec DriveScene::egoMarker() const {
 std::optional<MarkerSpec> DriveScene::panelMarker() const {
   if (!controller_) return std::nullopt;
   return text("panel", 0, config_.base_frame, pose_ ? pose_->t_s : controller_->t_s,
-              config_.panel_offset_m, 1.5, modeColor(controller_->mode), panelText(*controller_));
+              config_.panel_offset_m, 1.5, modeColor(controller_->mode),
+              panelText(*controller_, config_.paper_rule_tolerance_mps));
+}
+
+std::vector<MarkerSpec> DriveScene::warningMarkers() const {
+  std::vector<MarkerSpec> out;
+  if (!controller_) return out;
+  const double stamp_s = pose_ ? pose_->t_s : controller_->t_s;
+  if (controller_->fcw) {
+    const std::string reason = controller_->fcw_reason.empty() ? "" : "\n" + controller_->fcw_reason;
+    out.push_back(text("fcw", 0, config_.base_frame, stamp_s, config_.fcw_text_offset_m,
+                       config_.fcw_text_height_m, colors::kFcw, "BRAKE! TAKE OVER" + reason));
+    // a wall across the road ahead: seen from any camera angle, unlike a text
+    out.push_back(cube("fcw", 1, config_.base_frame, stamp_s, {config_.fcw_wall_ahead_m, 0.0, 1.5},
+                       {0.6, config_.road_width_m, 3.0}, colors::kFcwWall));
+  }
+  if (controller_->hold_back) {
+    const std::string reason = controller_->hold_back_reason.empty() ? "" : ": " + controller_->hold_back_reason;
+    out.push_back(text("hold_back", 0, config_.base_frame, stamp_s,
+                       {config_.ego_center_x_m, 0.0, config_.ego_height_m + 2.5}, 1.6, colors::kHoldBack,
+                       "holding back" + reason));
+  }
+  return out;
 }
 
 std::vector<MarkerSpec> DriveScene::markers() const {
@@ -241,6 +259,7 @@ std::vector<MarkerSpec> DriveScene::markers() const {
   append(leadMarkers());
   out.push_back(egoMarker());
   if (auto panel = panelMarker()) out.push_back(std::move(*panel));
+  append(warningMarkers());
   return out;
 }
 

@@ -8,15 +8,15 @@
 
 #include <Eigen/Core>
 
-#include "vsl_viz/local_map_frame.h"
+#include "gps2vsl/corridor.hpp"  // gps2vsl::Direction, as gps2vsl/VslState
+#include "vsl_viz/core/local_map_frame.h"
 
 namespace vsl_viz {
 
-enum class TravelDirection { kUnknown = 0, kEast = 1, kWest = 2 };  // as gps2vsl/VslState
 
 struct Gantry {
   int vsl_id = -1;
-  TravelDirection direction = TravelDirection::kUnknown;  // the carriageway the gantry faces
+  gps2vsl::Direction direction = gps2vsl::Direction::Unknown;  // the carriageway the gantry faces
   double mile_marker = 0.0;
   double latitude_deg = 0.0;
   double longitude_deg = 0.0;
@@ -37,7 +37,7 @@ class GantryTable {
   // Gantries within radius_m of the car (straight-line distance in the map plane), of the given
   // direction (all when kUnknown), nearest first.
   std::vector<const Gantry*> near(const Eigen::Vector3d& car_map_m, double radius_m,
-                                  TravelDirection direction) const;
+                                  gps2vsl::Direction direction) const;
 
  private:
   std::vector<Gantry> gantries_;
