@@ -13,7 +13,6 @@
 
 namespace vsl_viz {
 
-
 struct Gantry {
   int vsl_id = -1;
   gps2vsl::Direction direction = gps2vsl::Direction::Unknown;  // the carriageway the gantry faces
