@@ -2,8 +2,8 @@
 options checked against their documented range, and an output folder that is written
 completely or not at all.
 
-An output folder is filled in a hidden temporary folder next to it; only when every file is
-written are they moved into place (one rename each). A failure half way leaves the folder as
+An output folder is filled in a hidden temporary folder (inside it when it exists, next to it
+otherwise); only when every file is written are they moved into place (one rename each). A failure half way leaves the folder as
 it was: no partial report, and an earlier report of the same name stays until the new one is
 complete. An --out that exists and is not a folder (a user's file) is refused.
 """
@@ -56,10 +56,18 @@ class OutputDir:
         self.tmp = None
 
     def __enter__(self):
-        parent = os.path.dirname(os.path.abspath(self.path))
-        os.makedirs(parent, exist_ok=True)
-        self.tmp = tempfile.mkdtemp(prefix=".%s.partial-" % os.path.basename(
-            os.path.abspath(self.path)), dir=parent)
+        # In an existing folder the files are prepared inside it (its parent may not be ours
+        # to write); a new folder is prepared next to where it will be, then renamed.
+        if os.path.isdir(self.path):
+            where, prefix = self.path, ".partial-"
+        else:
+            where = os.path.dirname(os.path.abspath(self.path))
+            prefix = ".%s.partial-" % os.path.basename(os.path.abspath(self.path))
+        try:
+            os.makedirs(where, exist_ok=True)
+            self.tmp = tempfile.mkdtemp(prefix=prefix, dir=where)
+        except OSError as e:
+            raise CliInputError("--out %s: cannot write there: %s" % (self.path, e.strerror or e))
         return self.tmp
 
     def __exit__(self, exc_type, exc, tb):
