@@ -65,6 +65,14 @@ def panel_text(s):
 class DriveMarkersFromBag(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
+        # Subscribe first, then read the bag: on a loaded machine reading it takes seconds, and
+        # the node's first arrays (Disengaged, Normal) come early in the bag.
+        rospy.init_node("test_drive_markers")
+        cls.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(120))
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
+        cls.arrays = []
+        cls.car_at = []  # (t, x, y) of map -> base_link when an array arrives
+        sub = rospy.Subscriber("/vsl_viz/markers", MarkerArray, cls._on_markers, queue_size=100)
         bag_path = [a for a in sys.argv[1:] if a.endswith(".bag")][0]
         cls.cycles, cls.ego, cls.lead, cls.vsl, cls.panels, cls.fixes = {}, [], {}, [], {}, []
         cls.fcw_texts = set()
@@ -93,12 +101,6 @@ class DriveMarkersFromBag(unittest.TestCase):
         cls.gantry_direction = {int(r["vsl_id"]): r["direction"] for r in rows}
         cls.gantry_position = {int(r["vsl_id"]): (float(r["latitude"]), float(r["longitude"])) for r in rows}
 
-        rospy.init_node("test_drive_markers")
-        cls.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(120))
-        cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
-        cls.arrays = []
-        cls.car_at = []  # (t, x, y) of map -> base_link when an array arrives
-        sub = rospy.Subscriber("/vsl_viz/markers", MarkerArray, cls._on_markers, queue_size=100)
         # Collect until the bag's clock reaches its end (wall-clock bound: the bag plays at 3x).
         wall_end = time.time() + 100.0
         while time.time() < wall_end and rospy.Time.now().to_sec() < cls.end_s - 0.5:
