@@ -21,7 +21,7 @@
   <arg name="start_mm" default="69.9"/>
   <arg name="end_mm" default="53.4"/>
   <arg name="initial_speed" default="25.0"/>
-  <arg name="time_factor" default="10" doc="at most this many simulated seconds per wall second"/>
+  <arg name="time_factor" default="0" doc="at most this many simulated seconds per wall second; 0: as fast as the stack allows (lockstep)"/>
   <arg name="driver" default="1:mode=normal,1:set=75,5:engage"/>
   <arg name="events" default=""/>
   <arg name="seed" default="1"/>
@@ -32,9 +32,16 @@
   <arg name="sim_required" default="true" doc="the launch ends with the drive (false under rostest, which ends it)"/>
 
   <param name="/use_sim_time" value="true"/>
+  <!-- One worker thread in the car's manager: the nodelets' callbacks run one at a time in the
+       order their inputs were published, so a step's result never depends on thread timing
+       (the simulator's lockstep, sim_nodelet.cpp). -->
+  <param name="/vehicle_manager/num_worker_threads" value="1"/>
 
-  <!-- The simulator: /clock, the virtual car's CAN bus, GPS, ground truth; required: the drive ends with it. -->
-  <node pkg="middleway_sim" type="sim_node" name="middleway_sim" required="$(arg sim_required)" output="screen">
+  <!-- The simulator: /clock, the virtual car's CAN bus, GPS, ground truth; a nodelet in the car's
+       manager, in lockstep with the stack (src/middleway_sim/src/ros/sim_nodelet.cpp). The drive
+       ends the manager (required, in vehicle.launch) and with it the launch, unless sim_required is false. -->
+  <node pkg="nodelet" type="nodelet" name="middleway_sim" output="screen"
+        args="load middleway_sim/SimNodelet vehicle_manager">
     <param name="rds" value="$(arg rds)"/>
     <param name="traffic" value="$(arg traffic)"/>
     <param name="leader" value="$(arg leader)"/>
@@ -54,6 +61,7 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="radar_dropout_probability" value="$(arg radar_dropout_probability)"/>
     <param name="leader_gap_m" value="$(arg leader_gap)"/>
+    <param name="shutdown_at_end" value="$(arg sim_required)"/>
   </node>
 
   <!-- Posted limits: the feed server on the simulation's clock (gps2vsl in vehicle.launch fetches it). -->
@@ -66,7 +74,8 @@
     <arg name="bus" value="sim"/>
     <arg name="feed_url" value="http://127.0.0.1:$(arg feed_port)/vsl"/>
     <arg name="feed_layout" value="deployed"/>
-    <arg name="output" value="$(arg output)"/>
+    <!-- screen: the manager's output is the simulator's (progress, end of the drive, errors) -->
+    <arg name="output" value="screen"/>
   </include>
 
   <node if="$(eval bag != '')" pkg="rosbag" type="record" name="recorder" output="$(arg output)"

@@ -34,6 +34,8 @@ add_library(middleway_sim_core
   src/vsl_schedule.cpp
   src/can_emitter.cpp
   src/simulation.cpp
+  src/lockstep.cpp
+  src/sim_node_config.cpp
   src/drive_summary.cpp)
 target_include_directories(middleway_sim_core PUBLIC include ${GeographicLib_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
 target_link_libraries(middleway_sim_core PUBLIC ${GeographicLib_LIBRARIES} ${catkin_LIBRARIES})
@@ -50,6 +52,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_vsl_schedule.cpp
     test/test_can_emitter.cpp
     test/test_simulation.cpp
+    test/test_lockstep.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
   # The corridor's tables are gps2vsl's (src/gps2vsl/data), the one copy in the workspace.
   get_filename_component(MW_SIM_CORRIDOR_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../gps2vsl/data" ABSOLUTE)
@@ -64,15 +67,24 @@ target_link_libraries(derive_vsl_schedule middleway_sim_core)
 set_target_properties(derive_vsl_schedule PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(NOT MW_SANITIZE)
-  find_package(catkin REQUIRED COMPONENTS roscpp rosgraph_msgs sensor_msgs can_to_ros
+  find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rosgraph_msgs sensor_msgs can_to_ros
                middleway_controller message_generation std_msgs gps2vsl)
-  find_package(CURL REQUIRED)
-  add_executable(sim_node src/ros/sim_node.cpp)
-  target_include_directories(sim_node PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(sim_node middleway_sim_core ${catkin_LIBRARIES} CURL::libcurl)
-  add_dependencies(sim_node ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+  # The simulator is a nodelet in the car's manager (lockstep in process; sim_nodelet.cpp).
+  add_library(middleway_sim_nodelet src/ros/sim_nodelet.cpp)
+  target_include_directories(middleway_sim_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(middleway_sim_nodelet middleway_sim_core ${catkin_LIBRARIES})
+  add_dependencies(middleway_sim_nodelet ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+  target_compile_options(middleway_sim_nodelet PRIVATE -Wall -Wextra)
+  install(TARGETS middleway_sim_core middleway_sim_nodelet
+          ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+          LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+          RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+  install(TARGETS derive_vsl_schedule RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+  install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+  install(DIRECTORY test/scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
 
-  catkin_install_python(PROGRAMS scripts/drive DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  catkin_install_python(PROGRAMS scripts/drive scripts/demo scripts/bench_speed scripts/budget DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
   if(CATKIN_ENABLE_TESTING)
     find_package(rostest REQUIRED)

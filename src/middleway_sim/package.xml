@@ -9,6 +9,8 @@
   <license>MIT</license>
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
   <depend>rosbag</depend>
   <depend>rosgraph_msgs</depend>
   <depend>sensor_msgs</depend>
@@ -22,4 +24,7 @@
   <depend>nlohmann-json</depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>
