@@ -53,6 +53,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_can_emitter.cpp
     test/test_simulation.cpp
     test/test_lockstep.cpp
+    test/test_readers.cpp
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
   # The corridor's tables are gps2vsl's (src/gps2vsl/data), the one copy in the workspace.
   get_filename_component(MW_SIM_CORRIDOR_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../gps2vsl/data" ABSOLUTE)
@@ -60,6 +61,16 @@ if(CATKIN_ENABLE_TESTING)
     MW_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
     GPS2VSL_DATA_DIR="${MW_SIM_CORRIDOR_DATA}")
   target_link_libraries(middleway_sim_core_test middleway_sim_core)
+endif()
+
+# libFuzzer over the CSV readers (RDS field, leader, VSL schedule), in the sanitizer build
+# (clang, MW_SANITIZE) as the other packages' fuzzers; bounded run in ctest.
+if(MW_SANITIZE AND CATKIN_ENABLE_TESTING AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_executable(middleway_sim_fuzz_readers test/fuzz_readers.cpp)
+  target_compile_options(middleway_sim_fuzz_readers PRIVATE -fsanitize=fuzzer)
+  target_link_options(middleway_sim_fuzz_readers PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(middleway_sim_fuzz_readers middleway_sim_core)
+  add_test(NAME middleway_sim_fuzz_readers COMMAND middleway_sim_fuzz_readers -max_total_time=20 -rss_limit_mb=1024 -max_len=4096)
 endif()
 
 add_executable(derive_vsl_schedule src/tools/derive_vsl_schedule.cpp)
@@ -84,7 +95,7 @@ if(NOT MW_SANITIZE)
   install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
   install(DIRECTORY test/scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
 
-  catkin_install_python(PROGRAMS scripts/drive scripts/demo scripts/bench_speed scripts/budget DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  catkin_install_python(PROGRAMS scripts/drive scripts/demo scripts/bench_speed scripts/budget scripts/determinism_check DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
   if(CATKIN_ENABLE_TESTING)
     find_package(rostest REQUIRED)
@@ -94,6 +105,14 @@ if(NOT MW_SANITIZE)
     endforeach()
     # Regression: the stack in replay reproduces the recorded /middleway/state.
     add_rostest(test/regression_replay.test)
+    # Lockstep: the same drive (through a VSL drop at 40 s) at unlimited speed twice, 10x and
+    # 1x gives identical summaries and recorded /middleway/state and /sim/truth.
+    add_test(NAME middleway_sim_determinism
+             COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/determinism_check
+                     --factors 0,0,10,1 --duration 45 --
+                     --no-traffic --leader ${CMAKE_CURRENT_SOURCE_DIR}/test/scenarios/leader_steady.csv
+                     --schedule ${CMAKE_CURRENT_SOURCE_DIR}/test/scenarios/schedule_drop_70_30.csv)
+    set_tests_properties(middleway_sim_determinism PROPERTIES TIMEOUT 400)
     # Every committed bag (bags/) still matches the message definitions it is replayed against.
     add_test(NAME bags_match_message_definitions
              COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/../../bags/check_bags.py)

@@ -80,6 +80,16 @@ size_t CsvTable::column(const std::string& n) const {
   throw std::runtime_error(name_ + ": no column '" + n + "' (have: " + have + ")");
 }
 
+int CsvTable::integer(size_t row, size_t col, int lo, int hi) const {
+  const double v = number(row, col);
+  if (v != std::floor(v) || v < lo || v > hi) {
+    throw std::runtime_error(name_ + ":" + std::to_string(lines_[row]) + ": column '" + header_[col] +
+                             "': must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                             "], not '" + rows_[row][col] + "'");
+  }
+  return static_cast<int>(v);
+}
+
 double CsvTable::number(size_t row, size_t col, bool allow_empty) const {
   const std::string& s = rows_[row][col];
   const std::string where = name_ + ":" + std::to_string(lines_[row]) + ": column '" +
@@ -96,6 +106,13 @@ double CsvTable::number(size_t row, size_t col, bool allow_empty) const {
     used = 0;
   }
   if (used != s.size()) throw std::runtime_error(where + "not a number: '" + s + "'");
+  if (std::isnan(v)) {  // "-nan", "nan(...)": missing as "nan" is
+    if (allow_empty) return v;
+    throw std::runtime_error(where + "empty");
+  }
+  // Infinite: refused where a value is required; where one may be missing, the reader's own
+  // cleaning rule decides (the RDS field's "> 100 mph is missing").
+  if (!std::isfinite(v) && !allow_empty) throw std::runtime_error(where + "not a finite number: '" + s + "'");
   return v;
 }
 

@@ -53,6 +53,13 @@ RdsSpeedField RdsSpeedField::from_table(const CsvTable& t) {
     times[unix_s] = true;
   }
   if (times.size() < 2) throw std::runtime_error(t.name() + ": fewer than 2 time samples");
+  // The layout is a station x time grid; memory stays bounded by the file's size, not by how
+  // its stations and times combine.
+  if (double(rows.size()) * double(times.size()) > 4.0 * double(t.rows()) + 4096.0) {
+    throw std::runtime_error(t.name() + ": " + std::to_string(rows.size()) + " stations x " +
+                             std::to_string(times.size()) + " times for " + std::to_string(t.rows()) +
+                             " rows: not a station x time grid");
+  }
 
   RdsSpeedField f;
   f.start_unix_s_ = times.begin()->first;

@@ -25,7 +25,7 @@ std::vector<Gantry> load_westbound_gantries(const std::string& path) {
   for (size_t r = 0; r < t.rows(); ++r) {
     const std::string& dir = t.cell(r, cdir);
     if (dir != "w" && dir != "W") continue;
-    out.push_back({int(t.number(r, cid)), t.number(r, cmm)});
+    out.push_back({t.integer(r, cid, 0, 1000000), t.number(r, cmm)});
   }
   if (out.empty()) throw std::runtime_error(path + ": no westbound gantry (direction 'w')");
   return out;
@@ -36,6 +36,12 @@ std::vector<VslChange> derive_vsl_schedule(const RdsSpeedField& field,
                                           const VslRule& rule, double t0_s, double duration_s) {
   if (!(rule.period_s > 0) || !(rule.step_mph > 0) || rule.min_mph > rule.max_mph) {
     throw std::invalid_argument("VslRule: period > 0, step > 0, min <= max");
+  }
+  // A day at most: an infinite or NaN span would never end the loop below.
+  if (!std::isfinite(t0_s) || !std::isfinite(duration_s) || duration_s < 0 || duration_s > 2 * 86400.0 ||
+      !(rule.average_s >= 0 && rule.average_s <= 3600.0) || !std::isfinite(rule.min_hold_s)) {
+    throw std::invalid_argument("derive_vsl_schedule: start " + std::to_string(t0_s) + " s, duration " +
+                                std::to_string(duration_s) + " s: need finite numbers, duration in [0, 172800]");
   }
   // Downstream first (westbound: ascending mile marker is upstream-most last).
   std::vector<Gantry> g = gantries_in;
@@ -92,17 +98,21 @@ double posted_mph_at(const std::vector<VslChange>& schedule, int gantry_id, doub
 }
 
 std::vector<VslChange> load_vsl_schedule_csv(const std::string& path) {
-  const CsvTable t = CsvTable::read(path);
+  return vsl_schedule_from_table(CsvTable::read(path));
+}
+
+std::vector<VslChange> parse_vsl_schedule_csv(const std::string& text, const std::string& name) {
+  return vsl_schedule_from_table(CsvTable::parse(text, name));
+}
+
+std::vector<VslChange> vsl_schedule_from_table(const CsvTable& t) {
   const size_t ct = t.column("time_s"), cg = t.column("gantry_id"), cm = t.column("mph");
   std::vector<VslChange> out;
   for (size_t r = 0; r < t.rows(); ++r) {
-    const double mph = t.number(r, cm);
-    if (mph < 0 || mph > 100 || mph != std::floor(mph)) {
-      throw std::runtime_error(path + ":" + std::to_string(t.line_of(r)) + ": mph must be a whole number 0-100");
-    }
-    out.push_back({t.number(r, ct), int(t.number(r, cg)), int(mph)});
+    const int mph = t.integer(r, cm, 0, 100);
+    out.push_back({t.number(r, ct), t.integer(r, cg, 0, 1000000), mph});
   }
-  if (out.empty()) throw std::runtime_error(path + ": no rows");
+  if (out.empty()) throw std::runtime_error(t.name() + ": no rows");
   return out;
 }
 

@@ -25,7 +25,10 @@ class CsvTable {
   size_t line_of(size_t row) const { return lines_[row]; }
   // Parses a cell as a number; empty or non-numeric gives NaN when allow_empty, else throws
   // "<path>:<line>: column 'x': not a number: '...'".
+  // An infinite value ("inf") is refused unless allow_empty; "1e999" is not a number.
   double number(size_t row, size_t col, bool allow_empty = false) const;
+  // A whole number in [lo, hi]; throws naming the file, line and column otherwise.
+  int integer(size_t row, size_t col, int lo, int hi) const;
 
  private:
   std::string name_;

@@ -11,6 +11,8 @@
 // gantry at the start and one per change.
 #pragma once
 
+#include "middleway_sim/csv.h"
+
 #include <string>
 #include <vector>
 
@@ -59,6 +61,8 @@ constexpr double kNoFieldEpochS = 1.0e9;
 // Reads a feed-server schedule CSV (`time_s,gantry_id,mph`, times as written). Throws
 // std::runtime_error naming file and line on bad rows or limits outside 0-100 mph.
 std::vector<VslChange> load_vsl_schedule_csv(const std::string& path);
+std::vector<VslChange> parse_vsl_schedule_csv(const std::string& text, const std::string& name);
+std::vector<VslChange> vsl_schedule_from_table(const CsvTable& table);
 
 // Writes the feed server's CSV with times shifted by clock_offset_s (the ROS time of field
 // time 0 in the simulation: time_s = clock_offset_s + t_s). `label` goes into a leading

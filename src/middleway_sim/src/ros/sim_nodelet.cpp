@@ -50,6 +50,8 @@
 #include <set>
 #include <thread>
 
+#include <pthread.h>
+
 #include "middleway_sim/drive_summary.h"
 #include "middleway_sim/lockstep.h"
 #include "middleway_sim/sim_node_config.h"
@@ -236,8 +238,18 @@ class SimNodelet : public nodelet::Nodelet {
   }
 
   // Waits (wall time only as a guard) until ready() holds under the lock; false on a timeout.
+  // Where the loop's wall time goes (the profile printed at the end of the drive).
+  enum Slot { kPhysics, kOwnClock, kTicks, kEstimator, kController, kCruise, kLead, kSlots };
+  struct Timed {
+    Timed(double* acc) : acc_(acc), t0_(Clock::now()) {}
+    ~Timed() { *acc_ += std::chrono::duration<double>(Clock::now() - t0_).count(); }
+    double* acc_;
+    Clock::time_point t0_;
+  };
+
   template <typename Pred>
-  bool waitFor(Pred ready, const char* what) {
+  bool waitFor(Pred ready, const char* what, Slot slot) {
+    Timed timed(&profile_s_[slot]);
     std::unique_lock<std::mutex> lock(mutex_);
     const Clock::time_point deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg_.step_timeout_s));
@@ -266,6 +278,7 @@ class SimNodelet : public nodelet::Nodelet {
 
   // This process's ROS time reaches the step's /clock (its own subscription, on the global queue).
   bool waitForOwnClock(int64_t ns) {
+    Timed timed(&profile_s_[kOwnClock]);
     const ros::Time target = clock0_ + ros::Duration().fromNSec(ns);
     const Clock::time_point deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg_.step_timeout_s));
@@ -359,17 +372,17 @@ class SimNodelet : public nodelet::Nodelet {
       if (f.is_extended) continue;
       if (f.id == dbc::TrackB15::kId && cfg_.wait_for_controller) {
         const uint64_t want = ++pr_expected_;
-        if (!waitFor([&] { return pr_count_ >= want; }, "/middleway/prevailing_speed of the radar cycle")) resync();
+        if (!waitFor([&] { return pr_count_ >= want; }, "/middleway/prevailing_speed of the radar cycle", kEstimator)) resync();
       } else if (f.id == dbc::Speed::kId && cfg_.wait_for_controller) {
         // The stack passes stamps through double seconds (about 0.24 us at this epoch).
         const int64_t want = offset_ns(f.stamp_s) - kStampToleranceNs;
-        if (!waitFor([&] { return last_state_ns_ >= want; }, "/middleway/state of the SPEED frame")) resync();
+        if (!waitFor([&] { return last_state_ns_ >= want; }, "/middleway/state of the SPEED frame", kController)) resync();
       } else if (f.id == dbc::PcmCruise::kId) {
         const uint64_t want = ++cruise_expected_;
-        if (!waitFor([&] { return cruise_count_ >= want; }, "/car/cruise of PCM_CRUISE")) resync();
+        if (!waitFor([&] { return cruise_count_ >= want; }, "/car/cruise of PCM_CRUISE", kCruise)) resync();
       } else if (f.id == dbc::DsuCruise::kId) {
         const uint64_t want = ++lead_expected_;
-        if (!waitFor([&] { return lead_count_ >= want; }, "/car/lead of DSU_CRUISE")) resync();
+        if (!waitFor([&] { return lead_count_ >= want; }, "/car/lead of DSU_CRUISE", kLead)) resync();
       }
     }
   }
@@ -382,6 +395,7 @@ class SimNodelet : public nodelet::Nodelet {
   }
 
   void run() {
+    pthread_setname_np(pthread_self(), "middleway_sim");  // budget: the simulator's CPU apart from the stack's
     if (!waitForStack()) {
       if (cfg_.shutdown_at_end) ros::requestShutdown();
       return;
@@ -406,7 +420,11 @@ class SimNodelet : public nodelet::Nodelet {
         const bool outage = sim.event_active("feed_outage");
         if (outage != feed_faulted) { feedFault(outage ? "http500" : "none"); feed_faulted = outage; }
       }
-      const StepOutput out = sim.step();
+      StepOutput out;
+      {
+        Timed timed(&profile_s_[kPhysics]);
+        out = sim.step();
+      }
       const int64_t ns = offset_ns(sim.t_s());
 
       // 1-2: the clock, then every tick due by it.
@@ -414,7 +432,7 @@ class SimNodelet : public nodelet::Nodelet {
       waitForOwnClock(ns);
       const uint64_t tx_due = sender_ticks_->due_by(ns), vsl_due = vsl_ticks_->due_by(ns);
       if (!waitFor([&] { return tx_count_ - tx_base_ >= tx_due && vsl_count_ - vsl_base_ >= vsl_due; },
-                   "tick of the ACC_CONTROL sender or gps2vsl")) {
+                   "tick of the ACC_CONTROL sender or gps2vsl", kTicks)) {
         std::lock_guard<std::mutex> lock(mutex_);  // resynchronise the counts after a break
         if (tx_count_ - tx_base_ < tx_due) tx_base_ = tx_count_ >= tx_due ? tx_count_ - tx_due : 0;
         if (vsl_count_ - vsl_base_ < vsl_due) vsl_base_ = vsl_count_ >= vsl_due ? vsl_count_ - vsl_due : 0;
@@ -514,6 +532,15 @@ class SimNodelet : public nodelet::Nodelet {
                  sim.t_s() / std::max(wall_s_, 1e-3), (unsigned long long)sim.commands(),
                  (unsigned long long)sim.bad_commands(), (unsigned long long)states_seen_,
                  (unsigned long long)lockstep_breaks_);
+    double waited = 0.0;
+    for (int i = kOwnClock; i < kSlots; ++i) waited += profile_s_[i];
+    NODELET_INFO("middleway_sim: profile of the %.1f s wall: simulation %.1f s; waiting for this process's clock "
+                 "%.1f s, the stack's timer ticks %.1f s (sender 30 Hz, gps2vsl 10 Hz; roscpp looks at simulated "
+                 "time every 1 ms), the estimator %.1f s, the selector+controller %.1f s, /car/cruise %.1f s, "
+                 "/car/lead %.1f s; publishing, summary and the rest %.1f s",
+                 wall_s_, profile_s_[kPhysics], profile_s_[kOwnClock], profile_s_[kTicks], profile_s_[kEstimator],
+                 profile_s_[kController], profile_s_[kCruise], profile_s_[kLead],
+                 wall_s_ - waited - profile_s_[kPhysics]);
     if (!end_reason_.empty() && !cfg_.summary.empty()) {
       // Written to a temporary name and renamed: a reader never sees half a summary.
       const std::string tmp = cfg_.summary + ".tmp";
@@ -552,6 +579,7 @@ class SimNodelet : public nodelet::Nodelet {
   uint64_t states_seen_ = 0, lockstep_breaks_ = 0;
   int bad_logged_ = 0;
   double wall_s_ = 0.0;
+  double profile_s_[kSlots] = {};
 };
 
 }  // namespace middleway_sim

@@ -8,6 +8,7 @@
 //     A hand-written schedule with times relative to the start of a drive without RDS data
 //     (leader-only scenarios), shifted to that drive's ROS time.
 // Exits 2 with a message on bad arguments or data.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -18,6 +19,26 @@
 #include "middleway_sim/vsl_schedule.h"
 
 namespace ms = middleway_sim;
+
+namespace {
+
+// The whole argument as a finite number in [lo, hi], or std::invalid_argument naming it.
+double number_arg(const std::string& name, const std::string& text, double lo, double hi) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v) || v < lo || v > hi) {
+    throw std::invalid_argument("--" + name + " '" + text + "': must be a finite number in [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return v;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::map<std::string, std::string> a;
@@ -39,12 +60,19 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!a.count("rds") || !a.count("gantries")) throw std::invalid_argument("--rds and --gantries are required");
+    // Every argument is checked before the (large) RDS file is read.
+    ms::VslRule rule;
+    if (a.count("hold")) rule.min_hold_s = number_arg("hold", a["hold"], 0.0, 3600.0);
+    const double t0 = a.count("start-offset") ? number_arg("start-offset", a["start-offset"], 0.0, 86400.0) : 0.0;
+    // A day at most (derive_vsl_schedule steps through it every 30 s).
+    const double dur_arg = a.count("duration") ? number_arg("duration", a["duration"], 0.0, 86400.0) : -1.0;
+    for (const auto& kv : a)
+      if (kv.first != "rds" && kv.first != "gantries" && kv.first != "out" && kv.first != "hold" &&
+          kv.first != "start-offset" && kv.first != "duration")
+        throw std::invalid_argument("unknown option --" + kv.first);
     const auto field = ms::RdsSpeedField::load(a["rds"]);
     const auto gantries = ms::load_westbound_gantries(a["gantries"]);
-    ms::VslRule rule;
-    if (a.count("hold")) rule.min_hold_s = std::stod(a["hold"]);
-    const double t0 = a.count("start-offset") ? std::stod(a["start-offset"]) : 0.0;
-    const double dur = a.count("duration") ? std::stod(a["duration"]) : field.duration_s() - t0;
+    const double dur = dur_arg >= 0 ? dur_arg : field.duration_s() - t0;
     if (t0 < 0 || t0 > field.duration_s()) throw std::invalid_argument("--start-offset outside the RDS file's time span");
     // Start two minutes early so that the first rows hold at the drive's start.
     const auto s = ms::derive_vsl_schedule(field, gantries, rule, std::max(0.0, t0 - 120.0), dur + 120.0);
