@@ -62,6 +62,9 @@
     <param name="radar_dropout_probability" value="$(arg radar_dropout_probability)"/>
     <param name="leader_gap_m" value="$(arg leader_gap)"/>
     <param name="shutdown_at_end" value="$(arg sim_required)"/>
+    <!-- The bag is recorded by the simulator itself, in process and in lockstep (complete at any speed). -->
+    <param name="bag" value="$(arg bag)"/>
+    <param name="bag_topics" value="$(arg bag_topics)"/>
   </node>
 
   <!-- Posted limits: the feed server on the simulation's clock (gps2vsl in vehicle.launch fetches it). -->
@@ -78,8 +81,6 @@
     <arg name="output" value="screen"/>
   </include>
 
-  <node if="$(eval bag != '')" pkg="rosbag" type="record" name="recorder" output="$(arg output)"
-        args="-O $(arg bag) $(arg bag_topics)"/>
 
   <include if="$(arg rviz)" file="$(find vsl_viz)/launch/drive_markers.launch">
     <arg name="rviz" value="true"/>

@@ -6,6 +6,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 # gps2vsl: gps2vsl_core's MileMarkerLine is the simulator's I-24 geometry.
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs can_to_ros gps2vsl)
+# middleway_common: the units and ParamCheck (headers) for the core, ParamReader for the nodelet;
+# found apart so its ROS library never reaches the core's link line.
+find_package(middleway_common REQUIRED)
 # Debian ships FindGeographicLib.cmake outside the default module path.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
@@ -16,7 +19,7 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES middleway_sim_core
-  CATKIN_DEPENDS message_runtime std_msgs)
+  CATKIN_DEPENDS message_runtime std_msgs middleway_common)
 
 if(MW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
@@ -37,7 +40,8 @@ add_library(middleway_sim_core
   src/lockstep.cpp
   src/sim_node_config.cpp
   src/drive_summary.cpp)
-target_include_directories(middleway_sim_core PUBLIC include ${GeographicLib_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+target_include_directories(middleway_sim_core PUBLIC include ${GeographicLib_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS}
+                           ${middleway_common_INCLUDE_DIRS})
 target_link_libraries(middleway_sim_core PUBLIC ${GeographicLib_LIBRARIES} ${catkin_LIBRARIES})
 add_dependencies(middleway_sim_core ${catkin_EXPORTED_TARGETS})
 target_compile_options(middleway_sim_core PRIVATE -Wall -Wextra)
@@ -78,12 +82,12 @@ target_link_libraries(derive_vsl_schedule middleway_sim_core)
 set_target_properties(derive_vsl_schedule PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(NOT MW_SANITIZE)
-  find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rosgraph_msgs sensor_msgs can_to_ros
+  find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rosbag_storage topic_tools rosgraph_msgs sensor_msgs can_to_ros
                middleway_controller message_generation std_msgs gps2vsl)
   # The simulator is a nodelet in the car's manager (lockstep in process; sim_nodelet.cpp).
   add_library(middleway_sim_nodelet src/ros/sim_nodelet.cpp)
   target_include_directories(middleway_sim_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(middleway_sim_nodelet middleway_sim_core ${catkin_LIBRARIES})
+  target_link_libraries(middleway_sim_nodelet middleway_sim_core ${catkin_LIBRARIES} ${middleway_common_LIBRARIES})
   add_dependencies(middleway_sim_nodelet ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
   target_compile_options(middleway_sim_nodelet PRIVATE -Wall -Wextra)
   install(TARGETS middleway_sim_core middleway_sim_nodelet

@@ -12,9 +12,12 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>rosbag</depend>
+  <depend>rosbag_storage</depend>
+  <depend>topic_tools</depend>
   <depend>rosgraph_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
+  <depend>middleway_common</depend>
   <depend>can_to_ros</depend>
   <depend>gps2vsl</depend>
   <depend>middleway_controller</depend>

@@ -2,36 +2,12 @@
 #include "middleway_sim/sim_node_config.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace middleway_sim {
 
-namespace {
-
-struct Check {
-  std::vector<std::string> errors;
-  void range(const std::string& name, double v, double lo, double hi) {
-    if (std::isfinite(v) && v >= lo && v <= hi) return;
-    std::ostringstream s;
-    s << "parameter '" << name << "' = " << v << ": must be a finite number in [" << lo << ", " << hi << "]";
-    errors.push_back(s.str());
-  }
-  void above(const std::string& name, double v, double lo, double hi) {
-    if (std::isfinite(v) && v > lo && v <= hi) return;
-    std::ostringstream s;
-    s << "parameter '" << name << "' = " << v << ": must be a finite number in (" << lo << ", " << hi << "]";
-    errors.push_back(s.str());
-  }
-  void require(bool ok, const std::string& msg) {
-    if (!ok) errors.push_back(msg);
-  }
-};
-
-}  // namespace
-
-std::vector<std::string> validate(const SimNodeConfig& c) {
-  Check k;
+middleway::ParamCheck validate(const SimNodeConfig& c) {
+  middleway::ParamCheck k;
   k.range("duration_s", c.duration_s, 0.0, 86400.0);
   k.range("time_factor", c.time_factor, 0.0, 1000.0);
   k.above("truth_rate_hz", c.truth_rate_hz, 0.0, 100.0);
@@ -40,14 +16,14 @@ std::vector<std::string> validate(const SimNodeConfig& c) {
   k.above("step_timeout_s", c.step_timeout_s, 0.0, 600.0);
   k.above("sender_rate_hz", c.sender_rate_hz, 0.0, 1000.0);
   k.above("vsl_rate_hz", c.vsl_rate_hz, 0.0, 1000.0);
-  k.range("seed", c.seed, 0, 2147483647.0);
+  k.integer("seed", c.seed, 0, 2147483647);
   const SimConfig& s = c.sim;
   // The mapped I-24 corridor (gps2vsl's mile-marker table) runs from MM 53 to 81.
   k.range("start_mm", s.start_mm, 53.0, 80.99);
   k.range("end_mm", s.end_mm, 53.0, 80.99);
   k.require(!(std::isfinite(s.start_mm) && std::isfinite(s.end_mm)) || s.end_mm < s.start_mm,
             "parameters 'end_mm' and 'start_mm': westbound needs end_mm < start_mm");
-  k.range("ego_lane", s.ego_lane, 1, 4);
+  k.integer("ego_lane", s.ego_lane, 1, 4);
   k.range("initial_speed_mps", s.initial_speed_mps, 0.0, 45.0);
   k.range("start_offset_s", s.field_t0_s, 0.0, 86400.0);
   k.range("gps_noise_m", s.gps_noise_m, 0.0, 100.0);
@@ -56,7 +32,7 @@ std::vector<std::string> validate(const SimNodeConfig& c) {
   k.range("radar_long_noise_m", s.radar.long_noise_m, 0.0, 10.0);
   k.range("radar_speed_noise_mps", s.radar.speed_noise_mps, 0.0, 10.0);
   k.require(!s.traffic || !c.rds.empty(), "parameter 'traffic' = true needs parameter 'rds' (the RDS speed field)");
-  return k.errors;
+  return k;
 }
 
 SimWorld load_world(const SimNodeConfig& c) {

@@ -44,9 +44,9 @@ TEST(Lockstep, OffsetRoundsAccumulatedSteps) {
 TEST(SimNodeConfig, DefaultsAreValidWithTrafficData) {
   ms::SimNodeConfig c;
   c.rds = "x.csv";
-  EXPECT_TRUE(ms::validate(c).empty());
+  EXPECT_TRUE(ms::validate(c).ok());
   c.rds.clear();
-  ASSERT_EQ(ms::validate(c).size(), 1u);  // traffic without an RDS field
+  ASSERT_EQ(ms::validate(c).errors().size(), 1u);  // traffic without an RDS field
 }
 
 TEST(SimNodeConfig, EveryNumericParameterRefusesNanInfAndOutOfRange) {
@@ -69,7 +69,7 @@ TEST(SimNodeConfig, EveryNumericParameterRefusesNanInfAndOutOfRange) {
       ms::SimNodeConfig c;
       c.sim.traffic = false;
       c.*(p.field) = v;
-      const auto e = ms::validate(c);
+      const auto e = ms::validate(c).errors();
       ASSERT_EQ(e.size(), 1u) << p.name << " = " << v;
       EXPECT_NE(e[0].find(std::string("'") + p.name + "'"), std::string::npos) << e[0];
     }
@@ -94,7 +94,7 @@ TEST(SimNodeConfig, EveryNumericParameterRefusesNanInfAndOutOfRange) {
       ms::SimNodeConfig c;
       c.sim.traffic = false;
       *p.field(c) = v;
-      const auto e = ms::validate(c);
+      const auto e = ms::validate(c).errors();
       ASSERT_GE(e.size(), 1u) << p.name << " = " << v;
       EXPECT_NE(e[0].find(std::string("'") + p.name + "'"), std::string::npos) << e[0];
     }
@@ -102,11 +102,11 @@ TEST(SimNodeConfig, EveryNumericParameterRefusesNanInfAndOutOfRange) {
   ms::SimNodeConfig c;
   c.sim.traffic = false;
   c.sim.ego_lane = 5;
-  EXPECT_EQ(ms::validate(c).size(), 1u);
+  EXPECT_EQ(ms::validate(c).errors().size(), 1u);
   c.sim.ego_lane = 2;
   c.seed = -1;
-  EXPECT_EQ(ms::validate(c).size(), 1u);
+  EXPECT_EQ(ms::validate(c).errors().size(), 1u);
   c.seed = 1;
   c.sim.end_mm = 70.0;  // not below start_mm 69.9
-  EXPECT_EQ(ms::validate(c).size(), 1u);
+  EXPECT_EQ(ms::validate(c).errors().size(), 1u);
 }

@@ -4,6 +4,11 @@
 // codec computes and the radar's rolling COUNTER. Also decodes the stack's ACC_CONTROL.
 #pragma once
 
+// can_to_ros::DriveMode: on main still defined in vehicle_state_assembler.h as well as in
+// core/drive_mode.h (one of them per translation unit); switch to core/drive_mode.h once the
+// assembler includes it.
+#include <can_to_ros/vehicle_state_assembler.h>
+
 #include <array>
 #include <vector>
 
@@ -12,7 +17,8 @@
 
 namespace middleway_sim {
 
-enum class DriveMode { kNormal = 0, kSport = 1, kEco = 2 };
+// The drive mode is can_to_ros's (one definition in the workspace).
+using DriveMode = can_to_ros::DriveMode;
 
 // What the car's ECUs report, in SI units (converted to the DBC's units when encoded).
 struct CarCanState {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <middleway_common/param_check.h>
+
 #include "middleway_sim/leader_profile.h"
 #include "middleway_sim/rds_speed_field.h"
 #include "middleway_sim/simulation.h"
@@ -35,7 +37,7 @@ struct SimNodeConfig {
 };
 
 // Every violation, one line each: "parameter 'time_factor' = nan: must be a finite number in [0, 1000]".
-std::vector<std::string> validate(const SimNodeConfig& c);
+middleway::ParamCheck validate(const SimNodeConfig& c);
 
 // Everything a drive reads from files, loaded and checked before anything starts.
 struct SimWorld {

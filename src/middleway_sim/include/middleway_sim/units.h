@@ -1,11 +1,14 @@
-// Unit conversions at the edges of the simulator (SI inside).
+// Unit conversions at the edges of the simulator (SI inside). The constants are the workspace's
+// one definition (middleway_common/units.h); these are the simulator's spellings of them.
 #pragma once
+
+#include <middleway_common/units.h>
 
 namespace middleway_sim {
 
-constexpr double kMetersPerMile = 1609.344;
-constexpr double kMpsPerMph = 0.44704;
-constexpr double kMpsPerKph = 1.0 / 3.6;
+using middleway::units::kMetersPerMile;
+using middleway::units::kMpsPerKph;
+using middleway::units::kMpsPerMph;
 
 inline double mph_to_mps(double mph) { return mph * kMpsPerMph; }
 inline double mps_to_mph(double mps) { return mps / kMpsPerMph; }

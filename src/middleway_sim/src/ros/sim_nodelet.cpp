@@ -26,6 +26,8 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <topic_tools/shape_shifter.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/NavSatFix.h>
 
@@ -39,12 +41,15 @@
 #include <middleway_controller/MiddlewayState.h>
 #include <middleway_controller/PrevailingSpeed.h>
 #include <middleway_controller/SpeedSetpoint.h>
+#include <middleway_common/ros_params.h>
 #include <middleway_sim/SimTruth.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <deque>
+#include <sstream>
 #include <fstream>
 #include <mutex>
 #include <set>
@@ -62,37 +67,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr int64_t kStampToleranceNs = 1000;
-
-// Overrides of the core defaults from the private namespace; a name nobody reads is reported.
-class Params {
- public:
-  explicit Params(const ros::NodeHandle& pnh) : pnh_(pnh) {}
-  template <typename T>
-  void get(const std::string& name, T& value) {
-    known_.insert(name);
-    if (!pnh_.hasParam(name)) return;
-    if (!pnh_.getParam(name, value)) errors_.push_back("parameter '" + name + "': wrong type");
-  }
-  void get(const std::string& name, unsigned& value) {
-    int v = static_cast<int>(value);
-    get(name, v);
-    value = static_cast<unsigned>(v);
-  }
-  std::vector<std::string> unknown() const {
-    std::vector<std::string> names, out;
-    ros::param::getParamNames(names);
-    const std::string prefix = pnh_.getNamespace() + "/";
-    for (const auto& n : names)
-      if (n.rfind(prefix, 0) == 0 && !known_.count(n.substr(prefix.size()))) out.push_back(n);
-    return out;
-  }
-  const std::vector<std::string>& errors() const { return errors_; }
-
- private:
-  ros::NodeHandle pnh_;
-  std::set<std::string> known_;
-  std::vector<std::string> errors_;
-};
 
 struct StateSample {
   double t_s;
@@ -112,13 +86,14 @@ class SimNodelet : public nodelet::Nodelet {
     stop_ = true;
     cv_.notify_all();
     if (thread_.joinable()) thread_.join();
+    closeBag();
   }
 
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    Params p(pnh);
+    middleway::ParamReader p(pnh);
     SimNodeConfig& c = cfg_;
     p.get("rds", c.rds);
     p.get("leader", c.leader);
@@ -128,6 +103,8 @@ class SimNodelet : public nodelet::Nodelet {
     p.get("driver", c.driver);
     p.get("events", c.events);
     p.get("summary", c.summary);
+    p.get("bag", bag_path_);
+    p.get("bag_topics", bag_topics_);
     p.get("feed_control_url", c.feed_control_url);
     p.get("duration_s", c.duration_s);
     p.get("time_factor", c.time_factor);
@@ -159,21 +136,14 @@ class SimNodelet : public nodelet::Nodelet {
     if (!ros::param::get(vsl_node + "/publish_rate_hz", c.vsl_rate_hz))
       NODELET_WARN("middleway_sim: %s/publish_rate_hz not set: lockstep assumes gps2vsl's %.0f Hz", vsl_node.c_str(),
                    c.vsl_rate_hz);
-    for (const auto& n : p.unknown()) NODELET_WARN("middleway_sim: unknown parameter %s (a typo?)", n.c_str());
-
-    std::vector<std::string> errors = p.errors();
-    for (const auto& e : validate(c)) errors.push_back(e);
-    if (!errors.empty()) {
-      std::string msg;
-      for (const auto& e : errors) msg += (msg.empty() ? "" : "; ") + e;
-      return failStart(msg);
-    }
+    p.warnUnknown();
+    if (!middleway::acceptOrFailStart(getName(), p, validate(c))) return;
     try {
       world_ = load_world(c);
       sender_ticks_ = std::make_unique<TimerTicks>(timer_period_ns(c.sender_rate_hz));
       vsl_ticks_ = std::make_unique<TimerTicks>(timer_period_ns(c.vsl_rate_hz));
     } catch (const std::exception& e) {
-      return failStart(e.what());
+      return middleway::failStart(std::string("middleway_sim: ") + e.what());
     }
     clock0_ = ros::Time(world_.clock0_s);
     if (!c.summary.empty()) std::remove(c.summary.c_str());  // a stale one must not pass for this drive
@@ -192,12 +162,66 @@ class SimNodelet : public nodelet::Nodelet {
     vsl_sub_ = nh.subscribe("/vsl/state", 200, &SimNodelet::onVsl, this, hints);
     cruise_sub_ = nh.subscribe("/car/cruise", 200, &SimNodelet::onCruise, this, hints);
     lead_sub_ = nh.subscribe("/car/lead", 200, &SimNodelet::onLead, this, hints);
+    if (!bag_path_.empty() && !startRecorder()) return;
     thread_ = std::thread([this] { run(); });
   }
 
-  void failStart(const std::string& msg) {
-    NODELET_FATAL("middleway_sim: %s", msg.c_str());
-    if (cfg_.shutdown_at_end) ros::requestShutdown();
+  // ---- the bag, recorded in process (rosbag record in another process lost /middleway/state
+  // messages at full speed: the controller's publisher queue holds 10). Each message is stamped
+  // with the ROS time it arrived at, which in lockstep is the step's time.
+  bool startRecorder() {
+    try {
+      bag_.open(bag_path_ + ".active", rosbag::bagmode::Write);
+    } catch (const std::exception& e) {
+      middleway::failStart("middleway_sim: cannot write the bag " + bag_path_ + ": " + e.what());
+      return false;
+    }
+    std::istringstream topics(bag_topics_);
+    std::string topic;
+    ros::NodeHandle& nh = getNodeHandle();
+    while (topics >> topic) {
+      bag_subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(
+          topic, 100000, boost::bind(&SimNodelet::onRecord, this, topic, boost::placeholders::_1)));
+    }
+    writer_ = std::thread([this] { writeBag(); });
+    return true;
+  }
+  void onRecord(const std::string& topic, const topic_tools::ShapeShifter::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(bag_mutex_);
+    bag_queue_.push_back({topic, ros::Time::now(), m});
+    bag_cv_.notify_one();
+  }
+  void writeBag() {
+    std::unique_lock<std::mutex> lock(bag_mutex_);
+    while (true) {
+      bag_cv_.wait(lock, [this] { return !bag_queue_.empty() || bag_closing_; });
+      while (!bag_queue_.empty()) {
+        BagItem item = std::move(bag_queue_.front());
+        bag_queue_.pop_front();
+        lock.unlock();
+        try {
+          bag_.write(item.topic, item.t.isZero() ? ros::TIME_MIN : item.t, *item.msg);
+        } catch (const std::exception& e) {
+          if (bag_errors_++ == 0) NODELET_ERROR("middleway_sim: writing the bag failed: %s", e.what());
+        }
+        lock.lock();
+      }
+      if (bag_closing_) return;
+    }
+  }
+  // Every message received so far goes into the bag, then it gets its final name.
+  void closeBag() {
+    if (!writer_.joinable()) return;
+    for (auto& sub : bag_subs_) sub.shutdown();
+    {
+      std::lock_guard<std::mutex> lock(bag_mutex_);
+      bag_closing_ = true;
+    }
+    bag_cv_.notify_one();
+    writer_.join();
+    bag_.close();
+    if (std::rename((bag_path_ + ".active").c_str(), bag_path_.c_str()) != 0)
+      NODELET_ERROR("middleway_sim: cannot rename %s.active", bag_path_.c_str());
   }
 
   // ---- inputs from the stack (the nodelet's callback queue) ----
@@ -541,6 +565,9 @@ class SimNodelet : public nodelet::Nodelet {
                  wall_s_, profile_s_[kPhysics], profile_s_[kOwnClock], profile_s_[kTicks], profile_s_[kEstimator],
                  profile_s_[kController], profile_s_[kCruise], profile_s_[kLead],
                  wall_s_ - waited - profile_s_[kPhysics]);
+    // The messages of the last step reach the recorder's queue (in process), then the bag closes.
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    closeBag();
     if (!end_reason_.empty() && !cfg_.summary.empty()) {
       // Written to a temporary name and renamed: a reader never sees half a summary.
       const std::string tmp = cfg_.summary + ".tmp";
@@ -551,11 +578,24 @@ class SimNodelet : public nodelet::Nodelet {
         NODELET_FATAL("middleway_sim: cannot write %s", cfg_.summary.c_str());
     }
     if (cfg_.shutdown_at_end) {
-      // The recorder is another process: let the last messages reach it before the launch ends.
-      std::this_thread::sleep_for(std::chrono::seconds(1));
       ros::requestShutdown();
     }
   }
+
+  struct BagItem {
+    std::string topic;
+    ros::Time t;
+    topic_tools::ShapeShifter::ConstPtr msg;
+  };
+  std::string bag_path_, bag_topics_;
+  rosbag::Bag bag_;
+  std::vector<ros::Subscriber> bag_subs_;
+  std::thread writer_;
+  std::mutex bag_mutex_;
+  std::condition_variable bag_cv_;
+  std::deque<BagItem> bag_queue_;
+  bool bag_closing_ = false;
+  uint64_t bag_errors_ = 0;
 
   SimNodeConfig cfg_;
   SimWorld world_;
