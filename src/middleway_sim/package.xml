@@ -9,10 +9,15 @@
   <license>MIT</license>
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
   <depend>rosbag</depend>
+  <depend>rosbag_storage</depend>
+  <depend>topic_tools</depend>
   <depend>rosgraph_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
+  <depend>middleway_common</depend>
   <depend>can_to_ros</depend>
   <depend>gps2vsl</depend>
   <depend>middleway_controller</depend>
@@ -22,4 +27,7 @@
   <depend>nlohmann-json</depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>
