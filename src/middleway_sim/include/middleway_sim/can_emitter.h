@@ -7,7 +7,7 @@
 // can_to_ros::DriveMode: on main still defined in vehicle_state_assembler.h as well as in
 // core/drive_mode.h (one of them per translation unit); switch to core/drive_mode.h once the
 // assembler includes it.
-#include <can_to_ros/vehicle_state_assembler.h>
+#include <can_to_ros/core/vehicle_state_assembler.h>
 
 #include <array>
 #include <vector>

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include <gps2vsl/corridor.hpp>
+#include <gps2vsl/core/corridor.hpp>
 
 #include "middleway_sim/can_emitter.h"
 #include "middleway_sim/leader_profile.h"

@@ -35,9 +35,9 @@
 #include <can_to_ros/CruiseState.h>
 #include <can_to_ros/LeadVehicle.h>
 #include <can_to_ros/dbc/codec.h>
-#include <can_to_ros/ros_conversions.h>
+#include <can_to_ros/ros/ros_conversions.h>
 #include <gps2vsl/VslState.h>
-#include <gps2vsl/feed_client.hpp>
+#include <gps2vsl/core/feed_client.hpp>
 #include <middleway_controller/MiddlewayState.h>
 #include <middleway_controller/PrevailingSpeed.h>
 #include <middleway_controller/SpeedSetpoint.h>

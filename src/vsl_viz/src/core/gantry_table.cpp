@@ -1,6 +1,6 @@
 #include "vsl_viz/core/gantry_table.h"
 
-#include <gps2vsl/corridor.hpp>
+#include <gps2vsl/core/corridor.hpp>
 
 #include <algorithm>
 #include <cmath>

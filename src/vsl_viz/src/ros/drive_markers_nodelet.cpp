@@ -21,7 +21,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include <gps2vsl/heading.hpp>
+#include <gps2vsl/core/heading.hpp>
 #include <middleway_common/ros_params.h>
 
 #include "vsl_viz/core/drive_markers_config.h"

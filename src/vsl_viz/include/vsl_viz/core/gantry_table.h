@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "gps2vsl/corridor.hpp"  // gps2vsl::Direction, as gps2vsl/VslState
+#include "gps2vsl/core/corridor.hpp"  // gps2vsl::Direction, as gps2vsl/VslState
 #include "vsl_viz/core/local_map_frame.h"
 
 namespace vsl_viz {
