@@ -24,7 +24,7 @@ from can_to_ros.msg import CruiseState, LeadVehicle, RadarTrack, RadarTracks, Ve
 from gps2vsl.msg import VslState
 
 T0 = 1000.0
-MPH = 0.44704
+MPH = VslState.MPS_PER_MPH  # m/s per mph, from the message constant
 
 # --- the controller_scenario timeline (seconds after T0); bags/README.md explains it ---
 ENGAGE_S = 5.0          # driver engages; outside the corridor -> Normal
