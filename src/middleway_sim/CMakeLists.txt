@@ -62,6 +62,10 @@ endif()
 add_executable(derive_vsl_schedule src/tools/derive_vsl_schedule.cpp)
 target_link_libraries(derive_vsl_schedule middleway_sim_core)
 set_target_properties(derive_vsl_schedule PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+# The node's own parsers on a drive's inputs, run by `drive` before anything starts.
+add_executable(check_drive_inputs src/tools/check_drive_inputs.cpp)
+target_link_libraries(check_drive_inputs middleway_sim_core)
+set_target_properties(check_drive_inputs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(NOT MW_SANITIZE)
   find_package(catkin REQUIRED COMPONENTS roscpp rosgraph_msgs sensor_msgs can_to_ros
@@ -73,6 +77,8 @@ if(NOT MW_SANITIZE)
   add_dependencies(sim_node ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
 
   catkin_install_python(PROGRAMS scripts/drive DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(PROGRAMS scripts/demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS check_drive_inputs RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
   if(CATKIN_ENABLE_TESTING)
     find_package(rostest REQUIRED)
@@ -80,6 +86,9 @@ if(NOT MW_SANITIZE)
     foreach(s leader_brake cut_in vsl_drop feed_outage gps_loss radar_dropout stop_and_go)
       add_rostest(test/scenario_${s}.test)
     endforeach()
+    # drive's argument check: generated bad inputs give exit 2, one line, no file touched.
+    add_test(NAME middleway_sim_drive_args
+             COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_drive_args.py)
     # Regression: the stack in replay reproduces the recorded /middleway/state.
     add_rostest(test/regression_replay.test)
     # Every committed bag (bags/) still matches the message definitions it is replayed against.

@@ -86,7 +86,7 @@ double CsvTable::number(size_t row, size_t col, bool allow_empty) const {
                             header_[col] + "': ";
   if (s.empty() || s == "nan" || s == "NaN") {
     if (allow_empty) return std::numeric_limits<double>::quiet_NaN();
-    throw std::runtime_error(where + "empty");
+    throw std::runtime_error(where + (s.empty() ? std::string("empty") : "not a number: '" + s + "'"));
   }
   size_t used = 0;
   double v = 0.0;

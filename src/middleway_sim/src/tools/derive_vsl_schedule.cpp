@@ -45,7 +45,10 @@ int main(int argc, char** argv) {
     if (a.count("hold")) rule.min_hold_s = std::stod(a["hold"]);
     const double t0 = a.count("start-offset") ? std::stod(a["start-offset"]) : 0.0;
     const double dur = a.count("duration") ? std::stod(a["duration"]) : field.duration_s() - t0;
-    if (t0 < 0 || t0 > field.duration_s()) throw std::invalid_argument("--start-offset outside the RDS file's time span");
+    if (!(t0 >= 0 && t0 <= field.duration_s())) throw std::invalid_argument("--start-offset outside the RDS file's time span");
+    // A bounded span: an infinite or NaN duration would never finish deriving.
+    if (!(dur > 0 && dur <= field.duration_s() + 86400.0)) throw std::invalid_argument("--duration must be a finite number > 0");
+    if (!(rule.min_hold_s >= 0 && rule.min_hold_s <= 3600)) throw std::invalid_argument("--hold must be in [0, 3600] s");
     // Start two minutes early so that the first rows hold at the drive's start.
     const auto s = ms::derive_vsl_schedule(field, gantries, rule, std::max(0.0, t0 - 120.0), dur + 120.0);
     ms::write_vsl_schedule_csv(a["out"], s, field.start_unix_s(), "");
