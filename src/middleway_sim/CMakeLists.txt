@@ -86,6 +86,11 @@ if(NOT MW_SANITIZE)
     foreach(s leader_brake cut_in vsl_drop feed_outage gps_loss radar_dropout stop_and_go)
       add_rostest(test/scenario_${s}.test)
     endforeach()
+    # The drive summary against hand calculations, the paper rule's tolerance from the message.
+    catkin_add_gtest(middleway_sim_summary_test test/main.cpp test/test_drive_summary.cpp)
+    target_include_directories(middleway_sim_summary_test PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(middleway_sim_summary_test middleway_sim_core)
+    add_dependencies(middleway_sim_summary_test ${catkin_EXPORTED_TARGETS})
     # drive's argument check: generated bad inputs give exit 2, one line, no file touched.
     add_test(NAME middleway_sim_drive_args
              COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_drive_args.py)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "middleway_sim/units.h"
 
@@ -47,36 +48,65 @@ void DriveSummary::add_truth(double t_s, double dt_s, bool engaged, double v, do
   }
 }
 
-void DriveSummary::add_controller(double t_s, bool engaged, int mode, double v_ego, bool pr_valid,
-                                  double v_pr) {
+DriveSummary::DriveSummary(double paper_rule_tolerance_mps) : paper_tol_mps_(paper_rule_tolerance_mps) {
+  if (!(paper_rule_tolerance_mps >= 0.0 && paper_rule_tolerance_mps < 5.0))
+    throw std::invalid_argument("paper rule tolerance must be a finite number in [0, 5) m/s");
+}
+
+namespace {
+
+const char* controller_mode(int mode) {
+  switch (mode) {
+    case 1: return "normal";
+    case 2: return "vsl";
+    case 3: return "middleway";
+    case 4: return "cbf";
+    default: return "disengaged";
+  }
+}
+
+}  // namespace
+
+void DriveSummary::add_controller(const ControllerSample& s) {
   if (have_ctrl_) {
-    const double dt = std::max(0.0, t_s - last_ctrl_t_);
-    if (last_engaged_ && dt < 1.0) mode_s_[last_mode_] += dt;  // gaps over 1 s: no sample, no time
-    if (last_pr_valid_ && dt < 1.0 && last_deficit_ > mph_to_mps(10.0)) below_10mph_s_ += dt;
+    const double dt = std::max(0.0, s.t_s - last_.t_s);
+    const bool counted = dt < 1.0;  // gaps over 1 s: no sample, no time
+    if (last_.engaged && counted) {
+      mode_s_[last_.hold_back ? "hold_back" : controller_mode(last_.mode)] += dt;
+      if (last_.vsl_valid && std::isfinite(last_.v_vsl_mps)) {
+        const double d = last_.v_ego_mps - last_.v_vsl_mps;
+        paper_s_[d < -paper_tol_mps_ ? "cbf" : d > paper_tol_mps_ ? "middleway" : "vsl"] += dt;
+      }
+    }
+    if (last_.v_pr_valid && counted && last_.v_pr_mps - last_.v_ego_mps > mph_to_mps(10.0)) below_10mph_s_ += dt;
   }
   have_ctrl_ = true;
-  last_ctrl_t_ = t_s;
-  last_engaged_ = engaged;
-  last_mode_ = mode;
-  last_pr_valid_ = pr_valid;
-  last_deficit_ = v_pr - v_ego;
-  if (pr_valid) deficits_.push_back(v_pr - v_ego);
+  last_ = s;
+  if (s.v_pr_valid) deficits_.push_back(s.v_pr_mps - s.v_ego_mps);
 }
 
 nlohmann::json DriveSummary::to_json() const {
   using nlohmann::json;
-  double total = 0;
-  for (const auto& kv : mode_s_) total += kv.second;
-  auto share = [&](int mode) {
-    auto it = mode_s_.find(mode);
-    return total > 0 && it != mode_s_.end() ? it->second / total : 0.0;
+  auto shares = [](const std::map<std::string, double>& s, std::initializer_list<const char*> keys) {
+    double total = 0;
+    for (const auto& kv : s) total += kv.second;
+    json out = json::object();
+    for (const char* k : keys) {
+      auto it = s.find(k);
+      out[k] = total > 0 && it != s.end() ? it->second / total : 0.0;
+    }
+    return std::make_pair(out, total);
   };
   auto num = [](double v, bool have) { return have && std::isfinite(v) ? json(v) : json(nullptr); };
   double mean = 0;
   for (double d : deficits_) mean += d;
   if (!deficits_.empty()) mean /= double(deficits_.size());
   json j;
-  j["mode_share"] = {{"cbf", share(4)}, {"vsl", share(2)}, {"middleway", share(3)}, {"normal", share(1)}};
+  j["mode_share"] = shares(mode_s_, {"cbf", "vsl", "middleway", "normal", "hold_back"}).first;
+  const auto paper = shares(paper_s_, {"cbf", "vsl", "middleway"});
+  j["mode_share_paper_rule"] = paper.first;
+  j["paper_rule_s"] = paper.second;
+  j["paper_rule_tolerance_mps"] = paper_tol_mps_;
   j["collisions"] = collisions_;
   j["min_gap_m"] = num(min_gap_m_, min_gap_m_ < 1e17);
   j["min_time_headway_s"] = num(min_headway_s_, min_headway_s_ < 1e17);

@@ -27,7 +27,7 @@ import rostest
 from middleway_controller.msg import MiddlewayState
 from middleway_sim.msg import SimTruth
 
-KEYS = {"mode_share", "collisions", "min_gap_m", "min_time_headway_s", "accel_min_mps2", "accel_max_mps2",
+KEYS = {"mode_share", "mode_share_paper_rule", "paper_rule_s", "paper_rule_tolerance_mps", "collisions", "min_gap_m", "min_time_headway_s", "accel_min_mps2", "accel_max_mps2",
         "jerk_p99_mps3", "prevailing_deficit_mean_mps", "prevailing_deficit_p95_mps",
         "time_10mph_below_prevailing_s", "vsl_compliance_share", "engaged_s", "duration_s"}
 

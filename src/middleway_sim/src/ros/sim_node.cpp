@@ -171,8 +171,17 @@ class SimNode {
   }
 
   void on_state(const middleway_controller::MiddlewayState::ConstPtr& m) {
-    summary_.add_controller(m->header.stamp.toSec() - clock0_s_, m->engaged, m->mode, m->v_ego_mps,
-                            m->v_pr_valid, m->v_pr_mps);
+    ms::ControllerSample c;
+    c.t_s = m->header.stamp.toSec() - clock0_s_;
+    c.engaged = m->engaged;
+    c.mode = m->mode;
+    c.v_ego_mps = m->v_ego_mps;
+    c.v_pr_valid = m->v_pr_valid;
+    c.v_pr_mps = m->v_pr_mps;
+    c.vsl_valid = m->vsl_valid;
+    c.v_vsl_mps = m->v_vsl_mps;
+    c.hold_back = m->hold_back;
+    summary_.add_controller(c);
     last_mode_ = m->mode_name;
     last_state_t_s_ = std::max(last_state_t_s_, m->header.stamp.toSec() - clock0_s_);
     ++states_;
@@ -310,7 +319,7 @@ class SimNode {
   std::unique_ptr<ms::MileMarkerLine> line_;
   std::unique_ptr<ms::Simulation> sim_;
   ms::SimConfig cfg_;
-  ms::DriveSummary summary_;
+  ms::DriveSummary summary_{middleway_controller::MiddlewayState::PAPER_RULE_TOLERANCE_MPS};
   std::string summary_path_, feed_control_url_, end_reason_, last_mode_;
   double duration_s_ = 0, time_factor_ = 10, truth_rate_hz_ = 20, progress_period_s_ = 30, wait_for_stack_s_ = 30;
   double clock0_s_ = 0, last_state_t_s_ = 0, max_stack_lag_s_ = 0.1;
