@@ -6,11 +6,16 @@ and /sim/truth recorded meanwhile, then asserts (private params; empty = not che
   ~summary          the summary path the simulator writes
   ~expect_modes     engaged modes that must occur in this order, e.g. "VSL,CBF,VSL"
                     (a subsequence of the sequence of distinct consecutive modes)
+  ~expect_transitions  modes entered in this order within time windows (sim time, s), e.g.
+                    "VSL@4-8,Middleway@45-65,VSL@70-80,CBF@85-95": each a later stretch of
+                    engaged /middleway/state in that mode, starting inside its window
   ~accel_min/max    realised ego acceleration bounds (truth), m/s^2 (default -3.8 / 2.05:
                     the car's ACC limits -3.5 / 2.0 plus drag and lag overshoot)
   ~u_min/max        the controller's command bounds (default -3.5 / 2.0)
   ~max_speed_after  "A[-B]:V": ego speed <= V m/s from sim time A on (until B)
   ~min_speed_below  the ego's lowest speed must be below this (stop-and-go happened)
+  ~reach_speed_in   "A-B:V": the ego's highest speed in [A, B] s at least V m/s (e.g. the limit
+                    before a drop was in force: a drop in force from the start fails it)
   ~flag_window      "FIELD@A-B": a /middleway/state boolean FIELD true somewhere in [A, B+2] s
                     and false again from B+10 s on (also ~flag_window_2)
   ~min_engaged_s    the summary's engaged time at least this
@@ -102,6 +107,35 @@ class Scenario(unittest.TestCase):
         self.assertTrue(all(any(x == e for x in it) for e in expect),
                         f"expected modes {expect} in order, got {seq[:60]}")
 
+    def segments(self):
+        """Stretches of engaged /middleway/state in one mode: [mode, start_s, end_s]."""
+        seg = []
+        for m in self.states:
+            if not m.engaged:
+                continue
+            t = self.rel(m)
+            if not seg or seg[-1][0] != m.mode_name:
+                seg.append([m.mode_name, t, t])
+            seg[-1][2] = t
+        return seg
+
+    def test_expected_transitions_with_times(self):
+        spec = rospy.get_param("~expect_transitions", "")
+        seg = self.segments()
+        shown = ", ".join(f"{m}@{a:.1f}-{b:.1f}" for m, a, b in seg[:40])
+        print(f"scenario: engaged modes {shown}", file=sys.stderr)
+        if not spec:
+            return
+        i = 0
+        for item in spec.split(","):
+            mode, window = item.strip().split("@")
+            a, b = (float(x) for x in window.split("-"))
+            while i < len(seg) and not (seg[i][0] == mode and a <= seg[i][1] <= b):
+                i += 1
+            self.assertLess(i, len(seg), f"expected {mode} entered within [{a}, {b}] s after the earlier "
+                                         f"transitions of {spec}; got {shown}")
+            i += 1
+
     def test_speed_conditions(self):
         spec = rospy.get_param("~max_speed_after", "")
         if spec:
@@ -112,6 +146,13 @@ class Scenario(unittest.TestCase):
             after = [m.ego_speed_mps for m in self.truth if a <= self.rel(m) <= b]
             self.assertTrue(after, f"no truth in [{a}, {b}] s")
             self.assertLessEqual(max(after), v)
+        reach = rospy.get_param("~reach_speed_in", "")
+        if reach:
+            when, v = reach.split(":")
+            a, b = (float(x) for x in when.split("-"))
+            inside = [m.ego_speed_mps for m in self.truth if a <= self.rel(m) <= b]
+            self.assertTrue(inside, f"no truth in [{a}, {b}] s")
+            self.assertGreaterEqual(max(inside), float(v), f"the ego never reached {v} m/s in [{a}, {b}] s")
         below = rospy.get_param("~min_speed_below", 0.0)
         if below:
             self.assertLess(min(m.ego_speed_mps for m in self.truth), below)
