@@ -78,6 +78,7 @@ if(NOT MW_SANITIZE)
 
   catkin_install_python(PROGRAMS scripts/drive DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   install(PROGRAMS scripts/demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  catkin_install_python(PROGRAMS scripts/soak DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   install(TARGETS check_drive_inputs RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
   if(CATKIN_ENABLE_TESTING)
@@ -94,6 +95,12 @@ if(NOT MW_SANITIZE)
     # drive's argument check: generated bad inputs give exit 2, one line, no file touched.
     add_test(NAME middleway_sim_drive_args
              COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_drive_args.py)
+    # The soak, 10 simulated minutes (the 4-hour run is `rosrun middleway_sim soak --hours 4`):
+    # faults every 2 min reflected on /diagnostics within their limits, no crash, RSS flat.
+    add_test(NAME middleway_sim_soak_10min
+             COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/soak --minutes 10
+                     --fault-every-s 120 --out ${CMAKE_BINARY_DIR}/middleway_sim_soak_10min)
+    set_tests_properties(middleway_sim_soak_10min PROPERTIES TIMEOUT 400)
     # Regression: the stack in replay reproduces the recorded /middleway/state.
     add_rostest(test/regression_replay.test)
     # Every committed bag (bags/) still matches the message definitions it is replayed against.
