@@ -64,7 +64,7 @@ target_link_libraries(derive_vsl_schedule middleway_sim_core)
 set_target_properties(derive_vsl_schedule PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 # The node's own parsers on a drive's inputs, run by `drive` before anything starts.
 add_executable(check_drive_inputs src/tools/check_drive_inputs.cpp)
-target_link_libraries(check_drive_inputs middleway_sim_core)
+target_link_libraries(check_drive_inputs ${PROJECT_NAME}_core)
 set_target_properties(check_drive_inputs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(NOT MW_SANITIZE)
@@ -88,19 +88,19 @@ if(NOT MW_SANITIZE)
       add_rostest(test/scenario_${s}.test)
     endforeach()
     # The drive summary against hand calculations, the paper rule's tolerance from the message.
-    catkin_add_gtest(middleway_sim_summary_test test/main.cpp test/test_drive_summary.cpp)
-    target_include_directories(middleway_sim_summary_test PRIVATE ${catkin_INCLUDE_DIRS})
-    target_link_libraries(middleway_sim_summary_test middleway_sim_core)
-    add_dependencies(middleway_sim_summary_test ${catkin_EXPORTED_TARGETS})
+    catkin_add_gtest(${PROJECT_NAME}_summary_test test/main.cpp test/test_drive_summary.cpp)
+    target_include_directories(${PROJECT_NAME}_summary_test PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(${PROJECT_NAME}_summary_test ${PROJECT_NAME}_core)
+    add_dependencies(${PROJECT_NAME}_summary_test ${catkin_EXPORTED_TARGETS})
     # drive's argument check: generated bad inputs give exit 2, one line, no file touched.
-    add_test(NAME middleway_sim_drive_args
+    add_test(NAME ${PROJECT_NAME}_drive_args
              COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_drive_args.py)
     # The soak, 10 simulated minutes (the 4-hour run is `rosrun middleway_sim soak --hours 4`):
     # faults every 2 min reflected on /diagnostics within their limits, no crash, RSS flat.
-    add_test(NAME middleway_sim_soak_10min
+    add_test(NAME ${PROJECT_NAME}_soak_10min
              COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/soak --minutes 10
-                     --fault-every-s 120 --out ${CMAKE_BINARY_DIR}/middleway_sim_soak_10min)
-    set_tests_properties(middleway_sim_soak_10min PROPERTIES TIMEOUT 400)
+                     --fault-every-s 120 --out ${CMAKE_BINARY_DIR}/${PROJECT_NAME}_soak_10min)
+    set_tests_properties(${PROJECT_NAME}_soak_10min PROPERTIES TIMEOUT 400)
     # Regression: the stack in replay reproduces the recorded /middleway/state.
     add_rostest(test/regression_replay.test)
     # Every committed bag (bags/) still matches the message definitions it is replayed against.

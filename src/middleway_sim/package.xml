@@ -20,6 +20,7 @@
   <exec_depend>message_runtime</exec_depend>
   <depend>geographiclib</depend>
   <depend>nlohmann-json</depend>
+  <exec_depend>middleway_common</exec_depend>  <!-- drive finds launch/ through it -->
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
 </package>
