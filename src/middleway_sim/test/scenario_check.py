@@ -8,7 +8,9 @@ and /sim/truth recorded meanwhile, then asserts (private params; empty = not che
                     (a subsequence of the sequence of distinct consecutive modes)
   ~expect_transitions  modes entered in this order within time windows (sim time, s), e.g.
                     "VSL@4-8,Middleway@45-65,VSL@70-80,CBF@85-95": each a later stretch of
-                    engaged /middleway/state in that mode, starting inside its window
+                    engaged /middleway/state in that mode, starting inside its window (a
+                    first window spans the time before the first event: on a loaded machine
+                    this checker may connect some seconds into the drive)
   ~accel_min/max    realised ego acceleration bounds (truth), m/s^2 (default -3.8 / 2.05:
                     the car's ACC limits -3.5 / 2.0 plus drag and lag overshoot)
   ~u_min/max        the controller's command bounds (default -3.5 / 2.0)
