@@ -3,7 +3,7 @@
 #include <map>
 
 #include "can_to_ros/dbc/codec.h"
-#include "can_to_ros/vehicle_state_assembler.h"
+#include "can_to_ros/core/vehicle_state_assembler.h"
 #include "middleway_sim/can_emitter.h"
 #include "middleway_sim/units.h"
 

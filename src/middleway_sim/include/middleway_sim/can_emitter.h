@@ -7,7 +7,7 @@
 #include <array>
 #include <vector>
 
-#include "can_to_ros/frame.h"
+#include "can_to_ros/core/frame.h"
 #include "middleway_sim/radar_model.h"
 
 namespace middleway_sim {
