@@ -46,7 +46,16 @@ JERK_MPS3 = 5.0
 MODE_VSL, MODE_MIDDLEWAY, MODE_CBF = 2, 3, 4
 SAME_INPUTS = ("engaged", "v_pr_valid", "num_observations", "vsl_valid", "lead_valid", "stale_ego", "stale_cruise",
                "stale_radar", "stale_vsl", "stale_lead")
-EXACT = 1e-6  # the laws are evaluated on the same doubles: only rounding may differ
+EXACT = 1e-6
+
+
+def same_inputs(r, l):
+    """The replay delivered this cycle's inputs as recorded: same flags, radar observation count
+    and the same lead measurement (its age; NaN on both when none)."""
+    if not all(getattr(r, f) == getattr(l, f) for f in SAME_INPUTS):
+        return False
+    a, b = r.lead_age_s, l.lead_age_s
+    return (math.isnan(a) and math.isnan(b)) or abs(a - b) < EXACT  # the laws are evaluated on the same doubles: only rounding may differ
 
 
 class Inputs:
@@ -164,7 +173,7 @@ class Regression(unittest.TestCase):
         time.sleep(1.0)
         m = [(r, cls.live[k]) for k, r in cls.recorded.items() if k in cls.live]
         reproduced = len(m)
-        m = [(r, l) for r, l in m if all(getattr(r, f) == getattr(l, f) for f in SAME_INPUTS)]
+        m = [(r, l) for r, l in m if same_inputs(r, l)]
         du = [abs(a.u_mps2 - b.u_mps2) for a, b in m if a.command_published and b.command_published]
         dv = [abs(a.v_pr_mps - b.v_pr_mps) for a, b in m if a.v_pr_valid and b.v_pr_valid]
         print(f"regression: {reproduced}/{len(cls.recorded)} cycles reproduced, {len(m)} with the recorded inputs: modes agree "
@@ -176,11 +185,11 @@ class Regression(unittest.TestCase):
 
     def matched(self):
         """Cycles whose inputs the replay delivered as in the recording: the same validity and
-        staleness flags and the same number of radar observations. On a loaded machine the
+        staleness flags, the same number of radar observations and the same lead measurement. On a loaded machine the
         wall-clock-paced replay delivers some inputs late or drops them (measured: 837 of 4444
         cycles identical at load average 10 on 2 cores, all 4444 on a quiet one); those cycles
         say nothing about the laws, which check_laws covers on every cycle anyway."""
-        return [(r, l) for r, l in self.reproduced() if all(getattr(r, f) == getattr(l, f) for f in SAME_INPUTS)]
+        return [(r, l) for r, l in self.reproduced() if same_inputs(r, l)]
 
     def test_recorded_cycles_are_reproduced(self):
         self.assertGreater(len(self.recorded), 1000, "the bag holds too few /middleway/state")
