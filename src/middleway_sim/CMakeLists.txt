@@ -53,12 +53,15 @@ target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 
 add_executable(derive_vsl_schedule src/tools/derive_vsl_schedule.cpp)
 target_link_libraries(derive_vsl_schedule ${PROJECT_NAME}_core)
+# The node's own parsers on a drive's inputs, run by `drive` before anything starts.
+add_executable(check_drive_inputs src/tools/check_drive_inputs.cpp)
+target_link_libraries(check_drive_inputs ${PROJECT_NAME}_core)
 
 install(TARGETS ${PROJECT_NAME}_core
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS derive_vsl_schedule RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS derive_vsl_schedule check_drive_inputs RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -110,7 +113,7 @@ if(NOT MW_SANITIZE)
   install(DIRECTORY test/scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
 
   catkin_install_python(PROGRAMS scripts/bench_speed scripts/budget scripts/determinism_check scripts/downsample_bag.py
-                        scripts/drive DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+                        scripts/drive scripts/soak DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   install(PROGRAMS scripts/demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
   if(CATKIN_ENABLE_TESTING)
@@ -119,6 +122,20 @@ if(NOT MW_SANITIZE)
     foreach(s leader_brake cut_in vsl_drop feed_outage gps_loss radar_dropout stop_and_go)
       add_rostest(test/scenario_${s}.test)
     endforeach()
+    # The drive summary against hand calculations, the paper rule's tolerance from the message.
+    catkin_add_gtest(${PROJECT_NAME}_summary_test test/main.cpp test/test_drive_summary.cpp)
+    target_include_directories(${PROJECT_NAME}_summary_test PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(${PROJECT_NAME}_summary_test ${PROJECT_NAME}_core)
+    add_dependencies(${PROJECT_NAME}_summary_test ${catkin_EXPORTED_TARGETS})
+    # drive's argument check: generated bad inputs give exit 2, one line, no file touched.
+    add_test(NAME ${PROJECT_NAME}_drive_args
+             COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_drive_args.py)
+    # The soak, 10 simulated minutes (the 4-hour run is `rosrun middleway_sim soak --hours 4`):
+    # faults every 2 min reflected on /diagnostics within their limits, no crash, RSS flat.
+    add_test(NAME ${PROJECT_NAME}_soak_10min
+             COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/soak --minutes 10
+                     --fault-every-s 120 --out ${CMAKE_BINARY_DIR}/${PROJECT_NAME}_soak_10min)
+    set_tests_properties(${PROJECT_NAME}_soak_10min PROPERTIES TIMEOUT 400)
     # Regression: the stack in replay reproduces the recorded /middleway/state.
     add_rostest(test/regression_replay.test)
     # Lockstep: the same drive (through a VSL drop at 40 s) at unlimited speed twice, 10x and
