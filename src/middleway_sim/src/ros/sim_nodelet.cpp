@@ -69,12 +69,7 @@ using Clock = std::chrono::steady_clock;
 constexpr int64_t kStampToleranceNs = 1000;
 
 struct StateSample {
-  double t_s;
-  bool engaged;
-  int mode;
-  double v_ego_mps;
-  bool v_pr_valid;
-  double v_pr_mps;
+  ControllerSample c;  // the fields the summary reads
   std::string mode_name;
 };
 
@@ -234,8 +229,18 @@ class SimNodelet : public nodelet::Nodelet {
   void onState(const middleway_controller::MiddlewayState::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     const int64_t ns = (m->header.stamp - clock0_).toNSec();
-    states_.push_back({ns * 1e-9, static_cast<bool>(m->engaged), m->mode, m->v_ego_mps,
-                       static_cast<bool>(m->v_pr_valid), m->v_pr_mps, m->mode_name});
+    StateSample st;
+    st.c.t_s = ns * 1e-9;
+    st.c.engaged = m->engaged;
+    st.c.mode = m->mode;
+    st.c.v_ego_mps = m->v_ego_mps;
+    st.c.v_pr_valid = m->v_pr_valid;
+    st.c.v_pr_mps = m->v_pr_mps;
+    st.c.vsl_valid = m->vsl_valid;
+    st.c.v_vsl_mps = m->v_vsl_mps;
+    st.c.hold_back = m->hold_back;
+    st.mode_name = m->mode_name;
+    states_.push_back(std::move(st));
     last_state_ns_ = std::max(last_state_ns_, ns);
     ++state_count_;
     cv_.notify_all();
@@ -421,6 +426,7 @@ class SimNodelet : public nodelet::Nodelet {
   void run() {
     pthread_setname_np(pthread_self(), "middleway_sim");  // budget: the simulator's CPU apart from the stack's
     if (!waitForStack()) {
+      NODELET_ERROR("middleway_sim: drive failed (the stack did not come up)");  // `drive` waits for this line
       if (cfg_.shutdown_at_end) ros::requestShutdown();
       return;
     }
@@ -478,7 +484,7 @@ class SimNodelet : public nodelet::Nodelet {
         states.swap(states_);
       }
       for (const auto& s : states) {
-        summary_.add_controller(s.t_s, s.engaged, s.mode, s.v_ego_mps, s.v_pr_valid, s.v_pr_mps);
+        summary_.add_controller(s.c);
         last_mode_ = s.mode_name;
         ++states_seen_;
       }
@@ -568,15 +574,25 @@ class SimNodelet : public nodelet::Nodelet {
     // The messages of the last step reach the recorder's queue (in process), then the bag closes.
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     closeBag();
+    bool summary_failed = false;
     if (!end_reason_.empty() && !cfg_.summary.empty()) {
       // Written to a temporary name and renamed: a reader never sees half a summary.
       const std::string tmp = cfg_.summary + ".tmp";
       std::ofstream out(tmp);
       out << summary_.to_json().dump(2) << "\n";
       out.close();
-      if (!out || std::rename(tmp.c_str(), cfg_.summary.c_str()) != 0)
+      if (!out || std::rename(tmp.c_str(), cfg_.summary.c_str()) != 0) {
         NODELET_FATAL("middleway_sim: cannot write %s", cfg_.summary.c_str());
+        summary_failed = true;
+      }
     }
+    // The last line of a drive: the bag and the summary are closed. `drive` (which runs the
+    // launch with shutdown_at_end false) waits for it, then stops the stack in order.
+    if (end_reason_.empty() || summary_failed || bag_errors_ > 0)
+      NODELET_ERROR("middleway_sim: drive failed (%s)", end_reason_.empty() ? "stopped before the end"
+                                                        : summary_failed ? "no summary" : "bag write errors");
+    else
+      NODELET_INFO("middleway_sim: drive complete (%s)", end_reason_.c_str());
     if (cfg_.shutdown_at_end) {
       ros::requestShutdown();
     }
@@ -614,7 +630,8 @@ class SimNodelet : public nodelet::Nodelet {
   int64_t last_state_ns_ = -1;
   uint64_t pr_expected_ = 0, cruise_expected_ = 0, lead_expected_ = 0;  // the loop thread's
 
-  DriveSummary summary_;
+  // The paper rule's tolerance from the message: one definition of the number.
+  DriveSummary summary_{middleway_controller::MiddlewayState::PAPER_RULE_TOLERANCE_MPS};
   std::string end_reason_, last_mode_;
   uint64_t states_seen_ = 0, lockstep_breaks_ = 0;
   int bad_logged_ = 0;
