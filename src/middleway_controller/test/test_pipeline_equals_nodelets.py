@@ -8,7 +8,9 @@ bag's inputs in lockstep: /clock = the message's header stamp (never backwards),
 message, then it waits for the chain's output of that message (/middleway/prevailing_speed for
 a radar cycle, /middleway/state for an ego speed) or a short settle time for inputs without
 output. The same sequence goes through one MiddlewayPipeline. Every cycle state must agree:
-mode, command published, u and v_des within 1e-9, the stale flags. (~bag: the bag.)
+mode, command published, u and v_des within 1e-9, the stale flags, the forward-collision
+warning (fcw, the command's chime flag, and its reason) and hold-back (and its reason).
+(~bag: the bag.)
 """
 import io
 import math
@@ -30,6 +32,17 @@ TOL = 1e-9
 INPUTS = {"/car/state": VehicleState, "/car/cruise": CruiseState, "/car/lead": LeadVehicle,
           "/car/radar/tracks": RadarTracks, "/vsl/state": VslState}
 SETTLE_S = 0.001
+# The committed bags keep the lead fresh and never close in on it, so neither hold-back nor the
+# forward-collision warning would happen in them and their comparison would be vacuous. Both
+# sides therefore get the bag with two edits (the same input stream to both): the lead
+# messages dropped for 2 s (after lead_max_age_s 0.5 s the chain holds back), then for 3 s a
+# lead 5 m ahead closing at 8 m/s (under full ACC braking, 3.5 m/s^2, the closing speed is
+# gone only after 8^2 / (2 * 3.5) = 9.1 m > 5 m: a contact is predicted, the warning must
+# come). Seconds after the bag's first stamp; both bags are engaged from 5 s to at least 30 s.
+LEAD_DROPPED_S = (12.0, 14.0)
+CLOSE_LEAD_S = (22.0, 25.0)
+CLOSE_LEAD_GAP_M = 5.0
+CLOSE_LEAD_REL_SPEED_MPS = -8.0
 
 
 def tracks_of(msg):
@@ -81,10 +94,18 @@ class PipelineEqualsNodelets(unittest.TestCase):
         cls.pipeline_watchdog_states = 0
         cls.timeouts = 0
         now = None
+        t_first = None
         with rosbag.Bag(rospy.get_param("~bag")) as bag:
             for topic, msg, _ in bag.read_messages(topics=list(INPUTS)):
                 stamp = msg.header.stamp
                 ts = stamp.to_sec()
+                t_first = ts if t_first is None else t_first
+                if topic == "/car/lead":
+                    if LEAD_DROPPED_S[0] <= ts - t_first < LEAD_DROPPED_S[1]:
+                        continue
+                    if CLOSE_LEAD_S[0] <= ts - t_first < CLOSE_LEAD_S[1]:
+                        msg = LeadVehicle(header=msg.header, valid=True, distance_m=CLOSE_LEAD_GAP_M,
+                                          rel_speed_mps=CLOSE_LEAD_REL_SPEED_MPS)
                 if now is None or stamp > now:
                     now = stamp
                     clock.publish(Clock(clock=now))
@@ -136,16 +157,31 @@ class PipelineEqualsNodelets(unittest.TestCase):
                       "v_ramp": same(s.v_ramp_mps, r.v_ramp_mps),
                       "u_safe": same(s.u_safe_mps2, r.u_safe_mps2),
                       "stale": (s.stale_ego, s.stale_cruise, s.stale_radar, s.stale_vsl, s.stale_lead) ==
-                               (r.stale_ego, r.stale_cruise, r.stale_radar, r.stale_vsl, r.stale_lead)}
+                               (r.stale_ego, r.stale_cruise, r.stale_radar, r.stale_vsl, r.stale_lead),
+                      # the forward-collision warning (also the command's fcw flag) and hold-back
+                      "fcw": (s.fcw, s.fcw_reason) == (r.fcw, r.fcw_reason),
+                      "hold_back": (s.hold_back, s.hold_back_reason) == (r.hold_back, r.hold_back_reason),
+                      "mode_name": s.mode_name == r.mode_name}
             failed = [k for k, ok in checks.items() if not ok]
             if failed:
                 bad.append("t=%.3f %s: pipeline mode %d u %.12g v_des %.12g / nodelets mode %d u %.12g v_des %.12g" % (
                     stamp.to_sec(), ",".join(failed), int(s.mode), s.u_mps2, s.v_des_mps, r.mode, r.u_mps2, r.v_des_mps))
         modes = sorted({int(s.mode) for s in self.mine.values()})
-        print("pipeline vs nodelets: %d cycles, %d disagree, modes %s, watchdog states live %d / pipeline %d" % (
-            len(self.mine), len(bad), modes, self.watchdog_states, self.pipeline_watchdog_states), file=sys.stderr)
+        hold_back = sum(1 for s in self.mine.values() if s.hold_back)
+        fcw = sum(1 for s in self.mine.values() if s.fcw)
+        print("pipeline vs nodelets: %d cycles, %d disagree, modes %s, hold_back %d cycles, fcw %d cycles, "
+              "watchdog states live %d / pipeline %d" % (
+                  len(self.mine), len(bad), modes, hold_back, fcw, self.watchdog_states,
+                  self.pipeline_watchdog_states), file=sys.stderr)
         self.assertEqual(bad[:10], [])
         self.assertGreater(len(modes), 2, "the bag should exercise several modes")
+        # The edits above must have made both states happen (else their comparison is vacuous):
+        # 2 s without lead, 0.5 s of it still fresh, ego cycles at 50 Hz: ~75 hold-back cycles; the warning
+        # for the close lead and its 2 s hold after it.
+        self.assertGreater(hold_back, 20, "too few hold-back cycles: the comparison of hold_back is vacuous")
+        self.assertGreater(fcw, 20, "too few warning cycles: the comparison of fcw is vacuous")
+        self.assertTrue(any(s.fcw and s.command_published for s in self.mine.values()),
+                        "no command carried the warning")
 
 
 if __name__ == "__main__":

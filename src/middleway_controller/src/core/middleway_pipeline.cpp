@@ -1,6 +1,7 @@
 #include "middleway_controller/core/middleway_pipeline.h"
 
 #include <cmath>
+#include <string>
 
 namespace middleway_controller {
 
@@ -9,17 +10,32 @@ bool finite(double a) { return std::isfinite(a); }
 bool finite(double a, double b) { return std::isfinite(a) && std::isfinite(b); }
 }  // namespace
 
+namespace {
+void mergePrefixed(middleway::ParamCheck& into, const middleway::ParamCheck& part, const std::string& prefix) {
+  for (const std::string& e : part.errors()) into.require(false, prefix + ": " + e);
+}
+}  // namespace
+
+middleway::ParamCheck MiddlewayPipelineConfig::validate() const {
+  middleway::ParamCheck check;
+  mergePrefixed(check, estimator.validate(), "estimator");
+  mergePrefixed(check, selector.validate(), "selector");
+  mergePrefixed(check, controller.validate(), "controller");
+  return check;
+}
+
 MiddlewayPipeline::MiddlewayPipeline(MiddlewayPipelineConfig config) { setConfig(config); }
 
+// As the nodelets' apply(): each struct to its class, the freshness limits from the same structs.
 void MiddlewayPipeline::setConfig(const MiddlewayPipelineConfig& config) {
   config_ = config;
   estimator_.setConfig(config.estimator);
   selector_.setConfig(config.selector);
-  cruise_fresh_.setMaxAge(config.max_cruise_age_s);
-  radar_fresh_.setMaxAge(config.max_radar_age_s);
-  vsl_fresh_.setMaxAge(config.max_vsl_age_s);
+  cruise_fresh_.setMaxAge(config.selector.max_cruise_age_s);
+  radar_fresh_.setMaxAge(config.selector.max_radar_age_s);
+  vsl_fresh_.setMaxAge(config.selector.max_vsl_age_s);
   controller_.setConfig(config.controller);
-  ego_fresh_.setMaxAge(config.max_ego_age_s);
+  ego_fresh_.setMaxAge(config.controller.max_ego_age_s);
 }
 
 void MiddlewayPipeline::reset() {
@@ -65,7 +81,7 @@ bool MiddlewayPipeline::addLead(const LeadInput& in) {
 
 // estimator_nodelet onRadarTracks, then selector_nodelet onPrevailing with its output.
 PrevailingSpeedEstimate MiddlewayPipeline::addRadarCycle(double t_s, const std::vector<RadarTrackObservation>& tracks) {
-  const std::optional<double> v_ego = ego_history_.at(t_s, config_.estimator_max_ego_age_s);
+  const std::optional<double> v_ego = ego_history_.at(t_s, config_.estimator.max_ego_age_s);
   if (v_ego) estimator_.addRadarCycle(t_s, *v_ego, tracks);
   const PrevailingSpeedEstimate est = estimator_.estimate(t_s);
   Prevailing pr;
@@ -151,6 +167,13 @@ std::optional<PipelineState> MiddlewayPipeline::addVehicleState(double t_s, doub
     s.lead_stale_propagated = out.cbf.lead_used && out.cbf.lead_stale;
     s.gap_m = out.cbf.gap_m;
     s.v_lead_mps = out.cbf.v_lead_mps;
+    s.hold_back = out.cbf.hold_back;
+    s.hold_back_reason = out.cbf.hold_back_reason;
+    s.fcw = out.fcw.fcw;
+    s.fcw_reason = out.fcw.reason;
+    s.fcw_ttc_s = out.fcw.ttc_s;
+    s.standstill_hold = out.standstill_hold;
+    s.starting_off = out.starting_off;
     s.command_published = !s.stale_cruise;
   }
   s.lead_age_s = lead_ ? t_s - lead_->t_s : std::numeric_limits<double>::quiet_NaN();

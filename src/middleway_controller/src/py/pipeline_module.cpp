@@ -4,13 +4,59 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <string>
+
 #include "middleway_controller/core/middleway_pipeline.h"
+#include "middleway_controller/core/params.h"
 
 namespace py = pybind11;
 namespace mc = middleway_controller;
 
+namespace {
+constexpr const char* kNodes[] = {"estimator", "selector", "controller"};
+
+// Visitors of the core/params.h tables: read into a dict, or set one parameter by name.
+struct ParamDict {
+  py::dict out;
+  void real(const char* name, double v, double, double) { out[name] = v; }
+  void count(const char* name, std::size_t v, long long, long long) { out[name] = v; }
+  void flag(const char* name, bool v) { out[name] = v; }
+};
+
+struct ParamSetter {
+  std::string name;
+  py::object value;
+  bool found = false;
+  void real(const char* n, double& f, double, double) {
+    if (name == n) f = value.cast<double>(), found = true;
+  }
+  void count(const char* n, std::size_t& f, long long, long long) {
+    if (name != n) return;
+    const long long v = value.cast<long long>();
+    if (v < 0) throw py::value_error("parameter '" + name + "' = " + std::to_string(v) + ": must be a whole number >= 0");
+    f = static_cast<std::size_t>(v), found = true;
+  }
+  void flag(const char* n, bool& f) {
+    if (name == n) f = value.cast<bool>(), found = true;
+  }
+};
+
+template <class C, class V>  // C: [const] MiddlewayPipelineConfig
+void visitNode(C& c, const std::string& node, V& v) {
+  if (node == "estimator") {
+    mc::visitEstimatorParams(c.estimator, v);
+  } else if (node == "selector") {
+    mc::visitSelectorParams(c.selector, v);
+  } else if (node == "controller") {
+    mc::visitControllerParams(c.controller, v);
+  } else {
+    throw py::key_error("unknown node '" + node + "' (estimator, selector, controller)");
+  }
+}
+}  // namespace
+
 PYBIND11_MODULE(pipeline, m) {
-  m.doc() = "The middleway chain (estimator, selector, ramp, P, barrier) for one vehicle, ROS-free";
+  m.doc() = "The middleway chain (estimator, selector, ramp, P, barrier, low-speed rules, forward-collision warning) for one vehicle, ROS-free";
 
   py::enum_<mc::Mode>(m, "Mode")
       .value("DISENGAGED", mc::Mode::kDisengaged)
@@ -33,13 +79,39 @@ PYBIND11_MODULE(pipeline, m) {
       .def_readwrite("rel_speed_mps", &mc::RadarTrackObservation::rel_speed_mps)
       .def_readwrite("score", &mc::RadarTrackObservation::score);
 
+  // The config by the nodelets' parameter names (the tables of core/params.h: one name, one
+  // default, one range), per nodelet: cfg.set("controller", "kp", 0.9), cfg.get(...),
+  // cfg.params() -> {"estimator": {...}, "selector": {...}, "controller": {...}}.
   py::class_<mc::MiddlewayPipelineConfig>(m, "Config")
       .def(py::init<>())
-      .def_readwrite("estimator_max_ego_age_s", &mc::MiddlewayPipelineConfig::estimator_max_ego_age_s)
-      .def_readwrite("max_cruise_age_s", &mc::MiddlewayPipelineConfig::max_cruise_age_s)
-      .def_readwrite("max_radar_age_s", &mc::MiddlewayPipelineConfig::max_radar_age_s)
-      .def_readwrite("max_vsl_age_s", &mc::MiddlewayPipelineConfig::max_vsl_age_s)
-      .def_readwrite("max_ego_age_s", &mc::MiddlewayPipelineConfig::max_ego_age_s)
+      .def("params",
+           [](const mc::MiddlewayPipelineConfig& c) {
+             py::dict out;
+             for (const char* node : kNodes) {
+               ParamDict d;
+               visitNode(c, node, d);
+               out[node] = d.out;
+             }
+             return out;
+           })
+      .def("get",
+           [](const mc::MiddlewayPipelineConfig& c, const std::string& node, const std::string& name) {
+             ParamDict d;
+             visitNode(c, node, d);
+             if (!d.out.contains(name.c_str())) throw py::key_error(node + " has no parameter '" + name + "'");
+             return py::object(d.out[name.c_str()]);
+           },
+           py::arg("node"), py::arg("name"))
+      .def("set",
+           [](mc::MiddlewayPipelineConfig& c, const std::string& node, const std::string& name, py::object value) {
+             ParamSetter s{name, value};
+             visitNode(c, node, s);
+             if (!s.found) throw py::key_error(node + " has no parameter '" + name + "'");
+           },
+           py::arg("node"), py::arg("name"), py::arg("value"))
+      .def("validate", [](const mc::MiddlewayPipelineConfig& c) { return c.validate().errors(); },
+           "the range violations (empty: valid)")
+      // Shortcuts used by the SUMO study (the same fields as the parameters above).
       .def_property("window_s", [](const mc::MiddlewayPipelineConfig& c) { return c.estimator.window_s; },
                     [](mc::MiddlewayPipelineConfig& c, double v) { c.estimator.window_s = v; })
       .def_property("min_observations", [](const mc::MiddlewayPipelineConfig& c) { return c.estimator.min_observations; },
@@ -83,10 +155,25 @@ PYBIND11_MODULE(pipeline, m) {
       .def_readonly("stale_vsl", &mc::PipelineState::stale_vsl)
       .def_readonly("stale_lead", &mc::PipelineState::stale_lead)
       .def_readonly("command_published", &mc::PipelineState::command_published)
-      .def_readonly("rejected_nonfinite", &mc::PipelineState::rejected_nonfinite);
+      .def_readonly("rejected_nonfinite", &mc::PipelineState::rejected_nonfinite)
+      .def_readonly("fcw", &mc::PipelineState::fcw)
+      .def_readonly("fcw_reason", &mc::PipelineState::fcw_reason)
+      .def_readonly("fcw_ttc_s", &mc::PipelineState::fcw_ttc_s)
+      .def_readonly("hold_back", &mc::PipelineState::hold_back)
+      .def_readonly("hold_back_reason", &mc::PipelineState::hold_back_reason)
+      .def_readonly("standstill_hold", &mc::PipelineState::standstill_hold)
+      .def_readonly("starting_off", &mc::PipelineState::starting_off)
+      .def_property_readonly("mode_name", [](const mc::PipelineState& st) { return std::string(mc::modeName(st.mode)); });
 
   py::class_<mc::MiddlewayPipeline>(m, "Pipeline")
-      .def(py::init<mc::MiddlewayPipelineConfig>(), py::arg("config") = mc::MiddlewayPipelineConfig{})
+      .def(py::init([](const mc::MiddlewayPipelineConfig& c) {
+             // As the nodelets at start: a parameter out of its range is refused, naming it.
+             const middleway::ParamCheck check = c.validate();
+             if (!check.ok()) throw py::value_error("invalid pipeline config: " + check.message());
+             return mc::MiddlewayPipeline(c);
+           }),
+           py::arg("config") = mc::MiddlewayPipelineConfig{})
+      .def_property_readonly("config", &mc::MiddlewayPipeline::config)
       .def("add_cruise",
            [](mc::MiddlewayPipeline& p, double t_s, bool controls_allowed, double set_speed_mps) {
              return p.addCruise({t_s, controls_allowed, set_speed_mps});

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "middleway_controller/core/prevailing_speed_estimator.h"
@@ -19,17 +20,16 @@
 
 namespace middleway_controller {
 
-// The nodelets' parameters in one place; defaults are the core structs' defaults and the
-// nodelets' freshness defaults (config/middleway.yaml).
+// The nodelets' parameters: the three core structs the nodelets read (core/params.h tables),
+// with their defaults and nothing else, so a default lives in one place. The freshness limits
+// are theirs too: estimator.max_ego_age_s (ego speed at the radar stamp),
+// selector.max_{cruise,radar,vsl}_age_s, controller.max_ego_age_s (no command when older).
 struct MiddlewayPipelineConfig {
   PrevailingSpeedConfig estimator;
-  double estimator_max_ego_age_s = 0.5;  // estimator: ego speed at the radar stamp
   SpeedSelectorConfig selector;
-  double max_cruise_age_s = 0.5;
-  double max_radar_age_s = 0.5;
-  double max_vsl_age_s = 3.0;
   SpeedControllerConfig controller;
-  double max_ego_age_s = 0.2;  // controller: ego speed freshness
+  // The three structs' range checks, parameter names prefixed with the nodelet's.
+  middleway::ParamCheck validate() const;
 };
 
 struct CruiseInput {
@@ -86,6 +86,17 @@ struct PipelineState {
   bool stale_lead = false;
   bool command_published = false;  // false: no command this cycle (u_mps2 still shows the law's value)
   std::uint64_t rejected_nonfinite = 0;
+  // Forward-collision warning (ForwardCollisionWarning, issue 12): also the command's fcw flag
+  // (AccelCommand.fcw, the car's chime) when command_published.
+  bool fcw = false;
+  std::string fcw_reason;  // empty when no warning
+  double fcw_ttc_s = -1.0; // time to contact under maximum ACC braking (< 0: none predicted)
+  // Lead information stale or never received: no acceleration (its own state, not CBF mode).
+  bool hold_back = false;
+  std::string hold_back_reason;  // empty when not holding back
+  // Low speed (README.md "Low speed"): stopped, holding the brake / leaving a stop.
+  bool standstill_hold = false;
+  bool starting_off = false;
 };
 
 class MiddlewayPipeline {
