@@ -78,6 +78,15 @@ class Study(unittest.TestCase):
         self.assertIn("3 runs already in", r.stderr)
         self.assertEqual(len(rows(self.serial)), 3)
 
+    def test_fcw_events_column(self):
+        # the controlled vehicles' forward-collision warnings (rising edges), a whole count;
+        # none without controlled vehicles
+        rs = {float(r["penetration"]): r for r in rows(self.serial)}
+        for r in rs.values():
+            self.assertGreaterEqual(int(r["fcw_events"]), 0, r)
+        self.assertEqual(int(rs[0.0]["fcw_events"]), 0)
+
+
     def test_bad_arguments(self):
         out = os.path.join(self.tmp, "bad")
         cases = [(["--penetration", "1.5"], "outside [0, 1]"),
@@ -90,6 +99,29 @@ class Study(unittest.TestCase):
             self.assertEqual(r.returncode, 2, (extra, r.stderr))
             self.assertIn(msg, r.stderr, extra)
             self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+
+
+class ResumeOlderTable(unittest.TestCase):
+    def test_row_appended_under_the_existing_header(self):
+        # A results.csv written before a column was added: the resumed run's values must stay
+        # under their own names (the columns of the file), the rows already there untouched.
+        from middleway_sumo.core import study as S
+        old = [c for c in S.COLUMNS if c != "fcw_events"]
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "results.csv")
+            with open(path, "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=old)
+                w.writeheader()
+                w.writerow({c: "1" for c in old})
+            row = {c: "2" for c in S.COLUMNS}
+            row["fcw_events"] = 7
+            row["error"] = ""
+            S.append_row(path, row)
+            with open(path, newline="") as f:
+                got = list(csv.reader(f))
+        self.assertEqual(got[0], old)
+        self.assertEqual(got[1], ["1"] * len(old))
+        self.assertEqual(got[2], ["2"] * (len(old) - 1) + [""])
 
 
 if __name__ == "__main__":

@@ -86,6 +86,7 @@ class Metrics:
         self.travel_times = []
         self.seg_speeds = {}     # (segment, sample) -> speeds
         self.teleports = 0
+        self.fcw_events = 0      # rising edges of the controlled vehicles' forward-collision warning
 
 
 def run(cfg: RunConfig, trace=None):
@@ -115,6 +116,7 @@ def run(cfg: RunConfig, trace=None):
                  "--time-to-teleport", "300", "--default.speeddev", "0"])
     m = Metrics()
     pipelines, radars, depart_t = {}, {}, {}
+    fcw_on = set()  # controlled vehicles whose forward-collision warning is on
     drive_mode = DriveMode(STYLES[cfg.style])
     length_of = {}
     end_edge = net.main_edges[-1]
@@ -150,6 +152,7 @@ def run(cfg: RunConfig, trace=None):
                 if vid in depart_t:
                     pipelines.pop(vid, None)
                     radars.pop(vid, None)
+                    fcw_on.discard(vid)
             m.collisions += len(traci.simulation.getCollisions())
             m.teleports += traci.simulation.getStartingTeleportNumber()
             arrived = traci.simulation.getArrivedIDList()
@@ -181,6 +184,11 @@ def run(cfg: RunConfig, trace=None):
                     # per-step metrics of the controlled vehicles
                     m.ctrl_steps += 1
                     m.mode_steps[int(st.mode)] += 1
+                    if st.fcw and vid not in fcw_on:
+                        m.fcw_events += 1
+                        fcw_on.add(vid)
+                    elif not st.fcw:
+                        fcw_on.discard(vid)
                     if vsl_ok:
                         vl = limit_mph * C.MPS_PER_MPH
                         if v < vl - PAPER_RULE_TOL_MPS:
@@ -308,6 +316,7 @@ def _row(cfg, rds, m, dur, x_end):
         "min_time_headway_s": m.min_headway_s if math.isfinite(m.min_headway_s) else nan,
         "collisions": m.collisions,
         "teleports": m.teleports,
+        "fcw_events": m.fcw_events,
         "hard_brakes_behind_controlled": m.hard_brakes_behind,
         "speed_std_mps": _std([v for s in segs for v in m.seg_speeds[s]]),
         "speed_std_upstream_mps": sum(up) / len(up) if up else nan,

@@ -18,7 +18,7 @@ COLUMNS = ["day", "penetration", "style", "seed", "duration_s", "controlled_vehi
            "share_mode_vsl", "share_mode_middleway", "share_mode_cbf", "share_paper_below", "share_paper_at",
            "share_paper_above", "vsl_compliance_controlled", "vsl_compliance_all", "mean_speed_mps",
            "mean_travel_time_s", "out_per_hour", "min_gap_m", "min_time_headway_s", "collisions", "teleports",
-           "hard_brakes_behind_controlled", "speed_std_mps", "speed_std_upstream_mps", "speed_std_downstream_mps",
+           "fcw_events", "hard_brakes_behind_controlled", "speed_std_mps", "speed_std_upstream_mps", "speed_std_downstream_mps",
            "error"]
 
 
@@ -65,11 +65,17 @@ def load_done(path):
 
 def append_row(path, row):
     new = not os.path.exists(path)
+    fields = COLUMNS
+    if not new:
+        # Resuming a table written by an older version: keep its columns (appending under
+        # another header would shift every value of the rows already there).
+        with open(path, newline="") as f:
+            fields = next(csv.reader(f), None) or COLUMNS
     with open(path, "a", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
+        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         if new:
             w.writeheader()
-        w.writerow({k: ("%.10g" % v if isinstance(v, float) else v) for k, v in row.items() if k in COLUMNS})
+        w.writerow({k: ("%.10g" % v if isinstance(v, float) else v) for k, v in row.items() if k in fields})
         f.flush()
         os.fsync(f.fileno())
 
