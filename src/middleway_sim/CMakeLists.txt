@@ -35,18 +35,18 @@ include_directories(SYSTEM ${GeographicLib_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
 # ROS-free core: dynamics, I-24 geometry, RDS field, traffic, radar, VSL schedule, driver,
 # lockstep arithmetic, the node's configuration and data loading.
 add_library(${PROJECT_NAME}_core
-  src/can_emitter.cpp
-  src/csv.cpp
-  src/drive_summary.cpp
-  src/leader_profile.cpp
-  src/lockstep.cpp
-  src/longitudinal_dynamics.cpp
-  src/radar_model.cpp
-  src/rds_speed_field.cpp
-  src/sim_node_config.cpp
-  src/simulation.cpp
-  src/traffic.cpp
-  src/vsl_schedule.cpp)
+  src/core/can_emitter.cpp
+  src/core/csv.cpp
+  src/core/drive_summary.cpp
+  src/core/leader_profile.cpp
+  src/core/lockstep.cpp
+  src/core/longitudinal_dynamics.cpp
+  src/core/radar_model.cpp
+  src/core/rds_speed_field.cpp
+  src/core/sim_node_config.cpp
+  src/core/simulation.cpp
+  src/core/traffic.cpp
+  src/core/vsl_schedule.cpp)
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${GeographicLib_LIBRARIES} ${MW_SIM_CORE_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)

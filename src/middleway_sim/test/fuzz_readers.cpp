@@ -7,9 +7,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "middleway_sim/leader_profile.h"
-#include "middleway_sim/rds_speed_field.h"
-#include "middleway_sim/vsl_schedule.h"
+#include "middleway_sim/core/leader_profile.h"
+#include "middleway_sim/core/rds_speed_field.h"
+#include "middleway_sim/core/vsl_schedule.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;

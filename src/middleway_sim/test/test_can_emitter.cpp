@@ -4,8 +4,8 @@
 
 #include "can_to_ros/dbc/codec.h"
 #include "can_to_ros/core/vehicle_state_assembler.h"
-#include "middleway_sim/can_emitter.h"
-#include "middleway_sim/units.h"
+#include "middleway_sim/core/can_emitter.h"
+#include "middleway_sim/core/units.h"
 
 using namespace middleway_sim;
 namespace dbc = can_to_ros::dbc;

@@ -8,8 +8,8 @@
 
 #include <middleway_controller/MiddlewayState.h>
 
-#include "middleway_sim/drive_summary.h"
-#include "middleway_sim/units.h"
+#include "middleway_sim/core/drive_summary.h"
+#include "middleway_sim/core/units.h"
 
 using middleway_sim::ControllerSample;
 using middleway_sim::DriveSummary;

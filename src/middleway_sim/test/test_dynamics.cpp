@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "middleway_sim/longitudinal_dynamics.h"
+#include "middleway_sim/core/longitudinal_dynamics.h"
 
 using middleway_sim::DynamicsParams;
 using middleway_sim::LongitudinalDynamics;

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "middleway_sim/lockstep.h"
-#include "middleway_sim/sim_node_config.h"
+#include "middleway_sim/core/lockstep.h"
+#include "middleway_sim/core/sim_node_config.h"
 
 namespace ms = middleway_sim;
 

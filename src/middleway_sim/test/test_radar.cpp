@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "middleway_sim/radar_model.h"
+#include "middleway_sim/core/radar_model.h"
 
 using namespace middleway_sim;
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "middleway_sim/rds_speed_field.h"
-#include "middleway_sim/units.h"
+#include "middleway_sim/core/rds_speed_field.h"
+#include "middleway_sim/core/units.h"
 
 using middleway_sim::mph_to_mps;
 using middleway_sim::RdsSpeedField;

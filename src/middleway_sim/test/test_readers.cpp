@@ -7,10 +7,10 @@
 #include <limits>
 #include <sstream>
 
-#include "middleway_sim/csv.h"
-#include "middleway_sim/leader_profile.h"
-#include "middleway_sim/rds_speed_field.h"
-#include "middleway_sim/vsl_schedule.h"
+#include "middleway_sim/core/csv.h"
+#include "middleway_sim/core/leader_profile.h"
+#include "middleway_sim/core/rds_speed_field.h"
+#include "middleway_sim/core/vsl_schedule.h"
 
 using namespace middleway_sim;
 

@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
 #include "can_to_ros/dbc/codec.h"
-#include "middleway_sim/drive_summary.h"
-#include "middleway_sim/simulation.h"
-#include "middleway_sim/units.h"
+#include "middleway_sim/core/drive_summary.h"
+#include "middleway_sim/core/simulation.h"
+#include "middleway_sim/core/units.h"
 
 using namespace middleway_sim;
 namespace dbc = can_to_ros::dbc;

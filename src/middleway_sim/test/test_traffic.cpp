@@ -4,9 +4,9 @@
 #include <map>
 #include <tuple>
 
-#include "middleway_sim/leader_profile.h"
-#include "middleway_sim/rds_speed_field.h"
-#include "middleway_sim/traffic.h"
+#include "middleway_sim/core/leader_profile.h"
+#include "middleway_sim/core/rds_speed_field.h"
+#include "middleway_sim/core/traffic.h"
 
 using namespace middleway_sim;
 

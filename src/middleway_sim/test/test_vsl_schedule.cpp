@@ -5,8 +5,8 @@
 #include <map>
 #include <sstream>
 
-#include "middleway_sim/csv.h"
-#include "middleway_sim/vsl_schedule.h"
+#include "middleway_sim/core/csv.h"
+#include "middleway_sim/core/vsl_schedule.h"
 
 using namespace middleway_sim;
 

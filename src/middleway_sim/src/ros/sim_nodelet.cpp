@@ -57,9 +57,9 @@
 
 #include <pthread.h>
 
-#include "middleway_sim/drive_summary.h"
-#include "middleway_sim/lockstep.h"
-#include "middleway_sim/sim_node_config.h"
+#include "middleway_sim/core/drive_summary.h"
+#include "middleway_sim/core/lockstep.h"
+#include "middleway_sim/core/sim_node_config.h"
 
 namespace middleway_sim {
 

@@ -10,9 +10,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "middleway_sim/leader_profile.h"
-#include "middleway_sim/simulation.h"
-#include "middleway_sim/vsl_schedule.h"
+#include "middleway_sim/core/leader_profile.h"
+#include "middleway_sim/core/simulation.h"
+#include "middleway_sim/core/vsl_schedule.h"
 
 namespace ms = middleway_sim;
 

@@ -15,8 +15,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "middleway_sim/rds_speed_field.h"
-#include "middleway_sim/vsl_schedule.h"
+#include "middleway_sim/core/rds_speed_field.h"
+#include "middleway_sim/core/vsl_schedule.h"
 
 namespace ms = middleway_sim;
 

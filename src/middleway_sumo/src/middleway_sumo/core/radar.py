@@ -1,4 +1,4 @@
-"""The RAV4 radar as middleway_sim models it (src/middleway_sim/include/middleway_sim/radar_model.h,
+"""The RAV4 radar as middleway_sim models it (src/middleway_sim/include/middleway_sim/core/radar_model.h,
 RadarParams): vehicles ahead within range in the ego's and the adjacent lanes (|lateral| <=
 6 m), 16 track slots (a vehicle keeps its slot, NEW_TRACK on its first cycle), Gaussian noise
 on distance, lateral offset and relative speed, random per-track dropouts (slot sent invalid).

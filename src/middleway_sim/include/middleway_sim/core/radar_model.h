@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "middleway_sim/traffic.h"
+#include "middleway_sim/core/traffic.h"
 
 namespace middleway_sim {
 

@@ -1,10 +1,10 @@
-#include "middleway_sim/can_emitter.h"
+#include "middleway_sim/core/can_emitter.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "can_to_ros/dbc/codec.h"
-#include "middleway_sim/units.h"
+#include "middleway_sim/core/units.h"
 
 namespace middleway_sim {
 namespace dbc = can_to_ros::dbc;

@@ -1,4 +1,4 @@
-#include "middleway_sim/csv.h"
+#include "middleway_sim/core/csv.h"
 
 #include <cmath>
 #include <fstream>

@@ -16,7 +16,7 @@
 #include <random>
 #include <vector>
 
-#include "middleway_sim/leader_profile.h"
+#include "middleway_sim/core/leader_profile.h"
 
 namespace middleway_sim {
 

@@ -1,4 +1,4 @@
-#include "middleway_sim/rds_speed_field.h"
+#include "middleway_sim/core/rds_speed_field.h"
 
 #include <algorithm>
 #include <array>
@@ -6,7 +6,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "middleway_sim/units.h"
+#include "middleway_sim/core/units.h"
 
 namespace middleway_sim {
 namespace {

@@ -1,10 +1,10 @@
-#include "middleway_sim/drive_summary.h"
+#include "middleway_sim/core/drive_summary.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "middleway_sim/units.h"
+#include "middleway_sim/core/units.h"
 
 namespace middleway_sim {
 

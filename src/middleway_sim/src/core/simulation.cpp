@@ -1,4 +1,4 @@
-#include "middleway_sim/simulation.h"
+#include "middleway_sim/core/simulation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "middleway_sim/units.h"
+#include "middleway_sim/core/units.h"
 
 namespace middleway_sim {
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "middleway_sim/csv.h"
+#include "middleway_sim/core/csv.h"
 
 namespace middleway_sim {
 

@@ -1,5 +1,5 @@
 // SimNodeConfig validation and the loading of one drive's data; see sim_node_config.h.
-#include "middleway_sim/sim_node_config.h"
+#include "middleway_sim/core/sim_node_config.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "can_to_ros/core/frame.h"
-#include "middleway_sim/radar_model.h"
+#include "middleway_sim/core/radar_model.h"
 
 namespace middleway_sim {
 

@@ -1,4 +1,4 @@
-#include "middleway_sim/vsl_schedule.h"
+#include "middleway_sim/core/vsl_schedule.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <map>
 #include <stdexcept>
 
-#include "middleway_sim/csv.h"
-#include "middleway_sim/units.h"
+#include "middleway_sim/core/csv.h"
+#include "middleway_sim/core/units.h"
 
 namespace middleway_sim {
 

@@ -1,5 +1,5 @@
 // Lockstep tick arithmetic; see lockstep.h.
-#include "middleway_sim/lockstep.h"
+#include "middleway_sim/core/lockstep.h"
 
 #include <cmath>
 #include <string>

@@ -9,12 +9,12 @@
 
 #include <gps2vsl/core/corridor.hpp>
 
-#include "middleway_sim/can_emitter.h"
-#include "middleway_sim/leader_profile.h"
-#include "middleway_sim/longitudinal_dynamics.h"
-#include "middleway_sim/radar_model.h"
-#include "middleway_sim/traffic.h"
-#include "middleway_sim/vsl_schedule.h"
+#include "middleway_sim/core/can_emitter.h"
+#include "middleway_sim/core/leader_profile.h"
+#include "middleway_sim/core/longitudinal_dynamics.h"
+#include "middleway_sim/core/radar_model.h"
+#include "middleway_sim/core/traffic.h"
+#include "middleway_sim/core/vsl_schedule.h"
 
 namespace middleway_sim {
 

@@ -1,11 +1,11 @@
-#include "middleway_sim/traffic.h"
+#include "middleway_sim/core/traffic.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "middleway_sim/units.h"
+#include "middleway_sim/core/units.h"
 
 namespace middleway_sim {
 

@@ -8,10 +8,10 @@
 
 #include <middleway_common/param_check.h>
 
-#include "middleway_sim/leader_profile.h"
-#include "middleway_sim/rds_speed_field.h"
-#include "middleway_sim/simulation.h"
-#include "middleway_sim/vsl_schedule.h"
+#include "middleway_sim/core/leader_profile.h"
+#include "middleway_sim/core/rds_speed_field.h"
+#include "middleway_sim/core/simulation.h"
+#include "middleway_sim/core/vsl_schedule.h"
 
 namespace middleway_sim {
 

@@ -1,4 +1,4 @@
-#include "middleway_sim/leader_profile.h"
+#include "middleway_sim/core/leader_profile.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "middleway_sim/radar_model.h"
+#include "middleway_sim/core/radar_model.h"
 
 #include <algorithm>
 #include <cmath>

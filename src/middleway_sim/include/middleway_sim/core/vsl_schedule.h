@@ -11,12 +11,12 @@
 // gantry at the start and one per change.
 #pragma once
 
-#include "middleway_sim/csv.h"
+#include "middleway_sim/core/csv.h"
 
 #include <string>
 #include <vector>
 
-#include "middleway_sim/rds_speed_field.h"
+#include "middleway_sim/core/rds_speed_field.h"
 
 namespace middleway_sim {
 

@@ -1,4 +1,4 @@
-#include "middleway_sim/longitudinal_dynamics.h"
+#include "middleway_sim/core/longitudinal_dynamics.h"
 
 #include <algorithm>
 #include <cmath>
