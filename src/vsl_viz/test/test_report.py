@@ -240,4 +240,7 @@ def test_stack_bag_shares_against_the_raw_inputs(tmp_path):
     for name, sec in ctl.items():
         assert got_ctl[name][0] == pytest.approx(sec, abs=0.01 * engaged), name
     summary = (out / "summary.txt").read_text()
-    assert "forward-collision warnings and hold-back: not in this bag" in summary
+    # Forward-collision warnings: each rise of the raw fcw flag is one warning (the bag holds
+    # the fields since it was re-recorded with the current MiddlewayState).
+    rises = sum(1 for a, b in zip(cycles, cycles[1:]) if b.fcw and not a.fcw) + int(cycles[0].fcw)
+    assert f"forward-collision warnings: {rises} (" in summary, summary
