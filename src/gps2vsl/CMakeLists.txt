@@ -122,6 +122,7 @@ if(CATKIN_ENABLE_TESTING)
     find_package(rostest REQUIRED)
     add_rostest(test/${PROJECT_NAME}_replay.test)
     add_rostest(test/${PROJECT_NAME}_faults.test)
+    add_rostest(test/${PROJECT_NAME}_topic_diag.test)
     add_test(NAME ${PROJECT_NAME}_pytest_feed_server
       COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_feed_server.py)
     # launch/gps2vsl_params.yaml against NodeConfig's defaults.

@@ -17,3 +17,6 @@ direction_max_angle_deg: 60.0
 gantry_range_m: 241.4016  # 0.15 mile
 gps_max_speed_mps: 70.0
 gps_jump_slack_m: 500.0
+gps_fix_min_rate_hz: 4.0       # /gps/fix on /diagnostics: rate below this WARN (none: ERROR)
+gps_fix_max_rate_hz: 12.0      # rate above this WARN
+gps_fix_max_stamp_age_s: 1.0   # header stamp older (or this far ahead) at receipt: ERROR

@@ -41,6 +41,7 @@ middleway::ParamCheck NodeConfig::validate() const {
   c.above("gantry_range_m", e.selector.range_m, 0.0, kMetersPerMile);
   c.above("gps_max_speed_mps", e.gps.max_speed_mps, 0.0, 100.0);
   c.range("gps_jump_slack_m", e.gps.jump_slack_m, 0.0, 10000.0);
+  middleway::checkTopicRate(c, "gps_fix", gps_fix, 100.0, 60.0);
   return c;
 }
 

@@ -17,6 +17,7 @@
 #include <std_msgs/Int32.h>
 
 #include <middleway_common/ros_params.h>
+#include <middleway_common/topic_watch.h>
 #include <middleway_common/units.h>
 
 #include <memory>
@@ -48,6 +49,7 @@ class Gps2VslNodelet : public nodelet::Nodelet {
     for_each_parameter(cfg, [&reader](const char* name, auto& field) { reader.get(name, field); });
     std::string layout = to_string(cfg.format.layout);
     reader.get("feed_layout", layout);
+    reader.declare("diagnostic_period");  // diagnostic_updater's
     reader.warnUnknown();
     middleway::ParamCheck check = cfg.validate();
     try {
@@ -84,9 +86,9 @@ class Gps2VslNodelet : public nodelet::Nodelet {
       gantry_pub_ = nh.advertise<std_msgs::Int32>("vsl/latest_gantry", 10);
       in_i24_pub_ = nh.advertise<std_msgs::Bool>("vsl/in_i24", 10);
     }
-    fix_sub_ = nh.subscribe("gps/fix", 50, &Gps2VslNodelet::onFix, this);
-
     diag_.setHardwareID("gps2vsl");
+    fix_watch_ = std::make_unique<middleway::WatchedTopic>(nh.resolveName("gps/fix"), diag_, cfg.gps_fix);
+    fix_sub_ = nh.subscribe("gps/fix", 50, &Gps2VslNodelet::onFix, this);
     diag_.add("GPS", this, &Gps2VslNodelet::diagGps);
     diag_.add("VSL feed", this, &Gps2VslNodelet::diagFeed);
     diag_.add("VSL state", this, &Gps2VslNodelet::diagState);
@@ -94,6 +96,7 @@ class Gps2VslNodelet : public nodelet::Nodelet {
   }
 
   void onFix(const sensor_msgs::NavSatFix::ConstPtr& msg) {
+    fix_watch_->tick(msg->header.stamp);  // every fix received, rejected ones too
     // A driver that leaves the stamp at 0 gets the time of receipt.
     const double t_s = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
     GpsFix fix{t_s, {msg->latitude, msg->longitude}, msg->status.status};
@@ -257,6 +260,7 @@ class Gps2VslNodelet : public nodelet::Nodelet {
   ros::Subscriber fix_sub_;
   ros::Timer timer_;
   diagnostic_updater::Updater diag_;
+  std::unique_ptr<middleway::WatchedTopic> fix_watch_;  // after diag_: its task is in diag_
 };
 
 }  // namespace gps2vsl

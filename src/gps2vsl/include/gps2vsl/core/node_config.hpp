@@ -9,6 +9,7 @@
 #include "gps2vsl/core/vsl_state_estimator.hpp"
 
 #include <middleway_common/param_check.h>
+#include <middleway_common/topic_rate.h>
 
 #include <string>
 
@@ -22,6 +23,9 @@ struct NodeConfig {
   double fetch_period_s = 5.0;    // plus one fetch on every gantry change
   double publish_rate_hz = 10.0;  // /vsl/state, whatever the feed does
   bool deployed_topics = false;   // also the deployed system's topic names
+  // /gps/fix on /diagnostics (not behaviour: gps_timeout_s decides when the fix is lost). The
+  // receivers seen run at 5 Hz (bags/gps_i24_wb_eb.bag) and 10 Hz (the simulator).
+  middleway::TopicRate gps_fix{4.0, 12.0, 1.0};
   // Corridor tables; empty: the package's own data/ (the ROS layer knows where that is).
   std::string mm_locations_file, gantries_file, polygon_file;
 
@@ -59,6 +63,9 @@ void for_each_parameter(NodeConfig& c, F&& f) {
   f("mm_locations_file", c.mm_locations_file);
   f("gantries_file", c.gantries_file);
   f("polygon_file", c.polygon_file);
+  f("gps_fix_min_rate_hz", c.gps_fix.min_rate_hz);
+  f("gps_fix_max_rate_hz", c.gps_fix.max_rate_hz);
+  f("gps_fix_max_stamp_age_s", c.gps_fix.max_stamp_age_s);
 }
 
 }  // namespace gps2vsl
