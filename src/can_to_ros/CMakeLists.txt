@@ -304,6 +304,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(accel_command_sender_rostest ${PROJECT_NAME}_generate_messages_cpp
                    accel_command_sender_node can_to_ros_nodelets)
   add_rostest(test/accel_command_sender_simtime.test DEPENDENCIES accel_command_sender_rostest)
+  # The sender's inputs on /diagnostics: rates and stamp ages (TopicDiagnostic).
+  add_rostest(test/accel_command_topic_diag.test DEPENDENCIES accel_command_sender_node)
 
   # launch/vehicle.launch (repository root) wired up: nodelets load, missing interfaces reported.
   add_rostest(test/socketcan_vehicle_launch.test)

@@ -36,6 +36,12 @@ SENDER = {
     "reconnect_max_s": (-0.5, 11.0),      # (0, 10]
     "fcw_repeat_s": (-1.0, 10.0),         # [0.1, 5]
     "allowed_ids": ([835, -1], [835, 2048]),  # 11-bit ids [0, 0x7FF]
+    "accel_cmd_min_rate_hz": (-40.0, 2000.0),  # (0, 1000], <= accel_cmd_max_rate_hz
+    "accel_cmd_max_rate_hz": (-60.0, 2000.0),  # (0, 1000]
+    "accel_cmd_max_stamp_age_s": (-0.2, 61.0),  # (0, 60]
+    "cruise_min_rate_hz": (-25.0, 2000.0),
+    "cruise_max_rate_hz": (-40.0, 2000.0),
+    "cruise_max_stamp_age_s": (-0.5, 61.0),
 }
 RECEIVER = {
     "rate": (-1.0, 1e4),                  # [0, 1000]

@@ -140,6 +140,8 @@ middleway::ParamCheck AccelSenderConfig::validate() const {
   c.integer("bus", bus, 0, 15);
   c.above("reconnect_max_s", reconnect_max_s, 0.0, 10.0);
   c.range("fcw_repeat_s", fcw_repeat_s, 0.1, 5.0);
+  middleway::checkTopicRate(c, "accel_cmd", accel_cmd);
+  middleway::checkTopicRate(c, "cruise", cruise);
   c.require(sink == "socketcan" || sink == "topic",
             "parameter 'sink' = '" + sink + "': must be 'socketcan' or 'topic'");
   c.require(sink != "socketcan" || !iface.empty(), "parameter 'iface' is empty: name the interface");

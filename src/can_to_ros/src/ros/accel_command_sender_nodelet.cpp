@@ -15,6 +15,7 @@
 #include <ros/ros.h>
 
 #include <middleway_common/ros_params.h>
+#include <middleway_common/topic_watch.h>
 
 #include <memory>
 #include <mutex>
@@ -75,6 +76,10 @@ class AccelCommandSenderNodelet : public nodelet::Nodelet {
     reader.get("allowed_ids", cfg.allowed_ids);
     reader.get("fcw_chime", cfg.fcw_chime);
     reader.get("fcw_repeat_s", cfg.fcw_repeat_s);
+    const auto get = [&reader](const char* name, double& field) { reader.get(name, field); };
+    middleway::forEachTopicRateParam("accel_cmd", cfg.accel_cmd, get);
+    middleway::forEachTopicRateParam("cruise", cfg.cruise, get);
+    reader.declare("diagnostic_period");  // diagnostic_updater's
     reader.warnUnknown();
     // A bad value stops the node here: no socket, no publisher, no frame (see README_vehicle_io.md).
     if (!middleway::acceptOrFailStart(getName(), reader, cfg.validate())) return;
@@ -97,14 +102,17 @@ class AccelCommandSenderNodelet : public nodelet::Nodelet {
     }
     sender_ = std::make_unique<AccelCommandSender>(cfg, sink_);
 
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID(sink_ ? sink_->describe() : "none");
+    updater_->add("ACC_CONTROL sender", this, &AccelCommandSenderNodelet::diagnose);
+    cmd_watch_ = std::make_unique<middleway::WatchedTopic>(nh.resolveName("car/cruise/accel_cmd"), *updater_,
+                                                           cfg.accel_cmd);
+    cruise_watch_ = std::make_unique<middleway::WatchedTopic>(nh.resolveName("car/cruise"), *updater_, cfg.cruise);
+
     cmd_sub_ = nh.subscribe("car/cruise/accel_cmd", 10, &AccelCommandSenderNodelet::onCommand, this,
                             ros::TransportHints().tcpNoDelay());
     cruise_sub_ = nh.subscribe("car/cruise", 10, &AccelCommandSenderNodelet::onCruise, this,
                                ros::TransportHints().tcpNoDelay());
-
-    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    updater_->setHardwareID(sink_ ? sink_->describe() : "none");
-    updater_->add("ACC_CONTROL sender", this, &AccelCommandSenderNodelet::diagnose);
 
     timer_ = nh.createTimer(ros::Duration(1.0 / cfg.rate_hz), &AccelCommandSenderNodelet::onTick, this);
     NODELET_INFO("ACC_CONTROL sender: %.1f Hz, %s, %s%s%s", cfg.rate_hz,
@@ -114,11 +122,13 @@ class AccelCommandSenderNodelet : public nodelet::Nodelet {
   }
 
   void onCommand(const AccelCommand::ConstPtr& msg) {
+    cmd_watch_->tick(msg->header.stamp);
     std::lock_guard<std::mutex> lock(mutex_);
     sender_->gate().onCommand(msg->header.stamp.toSec(), msg->accel_mps2, msg->fcw);
   }
 
   void onCruise(const CruiseState::ConstPtr& msg) {
+    cruise_watch_->tick(msg->header.stamp);
     std::lock_guard<std::mutex> lock(mutex_);
     sender_->gate().onCruiseState(msg->header.stamp.toSec(), msg->controls_allowed);
   }
@@ -199,6 +209,7 @@ class AccelCommandSenderNodelet : public nodelet::Nodelet {
   ros::Subscriber cmd_sub_, cruise_sub_;
   ros::Timer timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
+  std::unique_ptr<middleway::WatchedTopic> cmd_watch_, cruise_watch_;  // tasks of updater_
 };
 
 }  // namespace can_to_ros

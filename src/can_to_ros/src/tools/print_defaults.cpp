@@ -45,6 +45,9 @@ int main() {
       {"fcw_chime", s.fcw_chime},
       {"fcw_repeat_s", s.fcw_repeat_s},
   };
+  const auto add = [&out](const char* name, double value) { out["accel_command_sender"][name] = value; };
+  middleway::forEachTopicRateParam("accel_cmd", s.accel_cmd, add);
+  middleway::forEachTopicRateParam("cruise", s.cruise, add);
   std::printf("%s\n", out.dump(2).c_str());
   return 0;
 }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <middleway_common/param_check.h>
+#include <middleway_common/topic_rate.h>
 
 #include "can_to_ros/core/frame.h"
 
@@ -164,6 +165,11 @@ struct AccelSenderConfig {
   std::vector<int> allowed_ids = {static_cast<int>(kAccControlId), static_cast<int>(kAccHudId)};
   bool fcw_chime = true;          // sound the cluster's FCW chime through ACC_HUD
   double fcw_repeat_s = 1.0;      // ACC_HUD repeated this often while a warning lasts; [0.1, 5]
+  // The inputs on /diagnostics (TopicDiagnostic; the gate's own ages above decide what is sent).
+  // accel_cmd: one per /car/state (SPEED, 50 Hz) from the controller; cruise: PCM_CRUISE, 33 Hz.
+  // Rates (0, 1000] with min <= max, stamp ages (0, 60].
+  middleway::TopicRate accel_cmd{40.0, 60.0, 0.2};
+  middleway::TopicRate cruise{25.0, 40.0, 0.5};
   middleway::ParamCheck validate() const;
   std::set<AllowedFrame> allowList() const;
 };
