@@ -135,6 +135,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/radar_rules_replay.test)
   add_rostest(test/live_pipeline.test)
   add_rostest(test/param_refusal.test)
+  # Every input's rate and stamp age on /diagnostics (TopicDiagnostic).
+  add_rostest(test/topic_diag.test)
   # MiddlewayPipeline (ROS-free, Python binding) equals the nodelet chain, in lockstep, on the
   # committed controller bags (issue 13). The simulator bag runs the same check:
   #   rostest middleway_controller pipeline_equals_nodelets.test bag_name:=sim_controller_replay_wb_0700

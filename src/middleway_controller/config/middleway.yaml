@@ -12,6 +12,12 @@ prevailing_speed_estimator:
   openpilot_score_hold: true
   score_hold_min: 50.0
   max_ego_age_s: 0.5
+  car_state_min_rate_hz: 40.0   # /diagnostics only (TopicDiagnostic); start parameter
+  car_state_max_rate_hz: 60.0
+  car_state_max_stamp_age_s: 0.2
+  radar_tracks_min_rate_hz: 15.0   # /diagnostics only (TopicDiagnostic); start parameter
+  radar_tracks_max_rate_hz: 25.0
+  radar_tracks_max_stamp_age_s: 0.2
 speed_selector:
   offset_sport_mps: 2.0
   offset_normal_mps: 4.0
@@ -20,6 +26,18 @@ speed_selector:
   max_cruise_age_s: 0.5
   max_radar_age_s: 0.5
   max_vsl_age_s: 3.0
+  car_state_min_rate_hz: 40.0   # /diagnostics only (TopicDiagnostic); start parameter
+  car_state_max_rate_hz: 60.0
+  car_state_max_stamp_age_s: 0.2
+  cruise_min_rate_hz: 25.0   # /diagnostics only (TopicDiagnostic); start parameter
+  cruise_max_rate_hz: 40.0
+  cruise_max_stamp_age_s: 0.5
+  vsl_state_min_rate_hz: 8.0   # /diagnostics only (TopicDiagnostic); start parameter
+  vsl_state_max_rate_hz: 12.0
+  vsl_state_max_stamp_age_s: 1.0
+  prevailing_speed_min_rate_hz: 15.0   # /diagnostics only (TopicDiagnostic); start parameter
+  prevailing_speed_max_rate_hz: 25.0
+  prevailing_speed_max_stamp_age_s: 0.2
 speed_controller:
   kp: 0.8
   nominal_accel_min_mps2: -3.0   # the deployment's nominal clamp; the barrier may use accel_min_mps2
@@ -50,3 +68,9 @@ speed_controller:
   cut_in_demand_mps2: -2.5
   max_ego_age_s: 0.2
   watchdog_rate_hz: 10.0
+  speed_setpoint_min_rate_hz: 40.0   # /diagnostics only (TopicDiagnostic); start parameter
+  speed_setpoint_max_rate_hz: 60.0
+  speed_setpoint_max_stamp_age_s: 0.2
+  lead_min_rate_hz: 15.0   # /diagnostics only (TopicDiagnostic); start parameter
+  lead_max_rate_hz: 25.0
+  lead_max_stamp_age_s: 0.5

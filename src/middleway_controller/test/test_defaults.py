@@ -12,6 +12,12 @@ PKG = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 NODES = {"prevailing_speed_estimator": "Estimator.cfg", "speed_selector": "Selector.cfg",
          "speed_controller": "Controller.cfg"}
 NOT_RECONFIGURABLE = {"watchdog_rate_hz"}  # the timer's rate, set at start
+# The inputs' TopicDiagnostic parameters (core/input_rates.h) are set at start too.
+INPUT_RATE_SUFFIXES = ("_min_rate_hz", "_max_rate_hz", "_max_stamp_age_s")
+
+
+def reconfigurable(name):
+    return name not in NOT_RECONFIGURABLE and not name.endswith(INPUT_RATE_SUFFIXES)
 
 
 def core_tables():
@@ -31,7 +37,7 @@ def test_cfg_defaults_and_ranges_agree_with_the_core():
         declared = cfg_defaults(path)
         problems += compare({k: v["default"] for k, v in table.items()}, declared, path)
         for name, entry in table.items():
-            if name in NOT_RECONFIGURABLE:
+            if not reconfigurable(name):
                 assert name not in declared, name
                 continue
             if name not in declared:

@@ -45,17 +45,19 @@ class TopicDriver:
 
 
 class StatusWatch:
-    """The latest status whose name ends with '<topic> topic status'."""
+    """The latest status whose name ends with '<topic> topic status' (and, given node, names it:
+    two nodes may watch the same topic)."""
 
-    def __init__(self, topic):
+    def __init__(self, topic, node=None):
         self.suffix = f"{topic} topic status"
+        self.node = node
         self.lock = threading.Lock()
         self.latest = None
         self.sub = rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diag, queue_size=50)
 
     def on_diag(self, m):
         for st in m.status:
-            if st.name.endswith(self.suffix):
+            if st.name.endswith(self.suffix) and (self.node is None or self.node in st.name):
                 with self.lock:
                     self.latest = st
 

@@ -9,6 +9,7 @@
 #include <can_to_ros/AccelCommand.h>
 #include <can_to_ros/LeadVehicle.h>
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <middleway_common/topic_watch.h>
 #include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -36,21 +37,28 @@ class ControllerNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    SpeedControllerConfig cfg;  // the defaults (core struct), overridden by parameters
-    if (!readStartParams(getName(), pnh, cfg, VisitController{})) return;  // failStart: nothing subscribed
+    // The defaults (core structs), overridden by parameters.
+    StartParams<SpeedControllerConfig, ControllerInputRates> params;
+    if (!readStartParams(getName(), pnh, params, VisitStart<VisitController, VisitControllerRates>{}))
+      return;  // failStart: nothing subscribed
+    const SpeedControllerConfig& cfg = params.config;
     apply(cfg);
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ControllerConfig>>(config_mutex_, pnh);
     reconfigure_->setCallback([this](ControllerConfig& c, uint32_t) { configure(c); });
+
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID("middleway_controller");
+    updater_->add("speed controller", this, &ControllerNodelet::diagnose);
+    // Before the subscriptions: their callbacks tick these.
+    setpoint_watch_ = std::make_unique<middleway::WatchedTopic>(nh.resolveName("middleway/speed_setpoint"),
+                                                                *updater_, params.rates.speed_setpoint);
+    lead_watch_ = std::make_unique<middleway::WatchedTopic>(nh.resolveName("car/lead"), *updater_, params.rates.lead);
 
     pub_cmd_ = nh.advertise<can_to_ros::AccelCommand>("car/cruise/accel_cmd", 10);
     pub_state_ = nh.advertise<MiddlewayState>("middleway/state", 10);
     const auto hints = ros::TransportHints().tcpNoDelay();
     sub_setpoint_ = nh.subscribe("middleway/speed_setpoint", 10, &ControllerNodelet::onSetpoint, this, hints);
     sub_lead_ = nh.subscribe("car/lead", 10, &ControllerNodelet::onLead, this, hints);
-
-    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    updater_->setHardwareID("middleway_controller");
-    updater_->add("speed controller", this, &ControllerNodelet::diagnose);
     diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
     watchdog_timer_ = nh.createTimer(ros::Duration(1.0 / cfg.watchdog_rate_hz), &ControllerNodelet::onWatchdog, this);
   }
@@ -77,6 +85,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   }
 
   void onLead(const can_to_ros::LeadVehicle::ConstPtr& msg) {
+    lead_watch_->tick(msg->header.stamp);
     std::lock_guard<std::mutex> lock(mutex_);
     if (!std::isfinite(msg->header.stamp.toSec()) ||
         (msg->valid && !allFinite({msg->distance_m, msg->rel_speed_mps}))) {
@@ -88,6 +97,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   }
 
   void onSetpoint(const SpeedSetpoint::ConstPtr& sp) {
+    setpoint_watch_->tick(sp->header.stamp);
     auto state = boost::make_shared<MiddlewayState>();
     can_to_ros::AccelCommand::Ptr cmd;
     {
@@ -254,6 +264,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   ros::Publisher pub_cmd_, pub_state_;
   ros::Subscriber sub_setpoint_, sub_lead_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
+  std::unique_ptr<middleway::WatchedTopic> setpoint_watch_, lead_watch_;  // tasks of updater_
   ros::Timer diag_timer_, watchdog_timer_;
 };
 

@@ -8,6 +8,7 @@
 #include <can_to_ros/RadarTracks.h>
 #include <can_to_ros/VehicleState.h>
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <middleway_common/topic_watch.h>
 #include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -26,21 +27,28 @@ class EstimatorNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    PrevailingSpeedConfig cfg;  // the defaults (core struct), overridden by parameters
-    if (!readStartParams(getName(), pnh, cfg, VisitEstimator{})) return;  // failStart: nothing subscribed
-    estimator_.setConfig(cfg);
+    // The defaults (core structs), overridden by parameters.
+    StartParams<PrevailingSpeedConfig, EstimatorInputRates> params;
+    if (!readStartParams(getName(), pnh, params, VisitStart<VisitEstimator, VisitEstimatorRates>{}))
+      return;  // failStart: nothing subscribed
+    estimator_.setConfig(params.config);
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<EstimatorConfig>>(config_mutex_, pnh);
     reconfigure_->setCallback([this](EstimatorConfig& c, uint32_t) { configure(c); });
+
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID("middleway_controller");
+    updater_->add("prevailing speed", this, &EstimatorNodelet::diagnose);
+    // Before the subscriptions: their callbacks tick these.
+    state_watch_ = std::make_unique<middleway::WatchedTopic>(nh.resolveName("car/state"), *updater_,
+                                                             params.rates.car_state);
+    tracks_watch_ = std::make_unique<middleway::WatchedTopic>(nh.resolveName("car/radar/tracks"), *updater_,
+                                                              params.rates.radar_tracks);
 
     pub_ = nh.advertise<PrevailingSpeed>("middleway/prevailing_speed", 10);
     sub_state_ = nh.subscribe("car/state", 10, &EstimatorNodelet::onVehicleState, this,
                               ros::TransportHints().tcpNoDelay());
     sub_tracks_ = nh.subscribe("car/radar/tracks", 10, &EstimatorNodelet::onRadarTracks, this,
                                ros::TransportHints().tcpNoDelay());
-
-    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    updater_->setHardwareID("middleway_controller");
-    updater_->add("prevailing speed", this, &EstimatorNodelet::diagnose);
     diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
   }
 
@@ -61,11 +69,13 @@ class EstimatorNodelet : public nodelet::Nodelet {
   }
 
   void onVehicleState(const can_to_ros::VehicleState::ConstPtr& msg) {
+    state_watch_->tick(msg->header.stamp);
     std::lock_guard<std::mutex> lock(mutex_);
     if (!ego_history_.add(msg->header.stamp.toSec(), msg->speed_mps)) ++rejected_nonfinite_;
   }
 
   void onRadarTracks(const can_to_ros::RadarTracks::ConstPtr& msg) {
+    tracks_watch_->tick(msg->header.stamp);
     auto out = boost::make_shared<PrevailingSpeed>();
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -97,7 +107,8 @@ class EstimatorNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     const uint64_t rejected = estimator_.rejectedNonFinite() + rejected_nonfinite_;
     if (cycles_ == 0) {
-      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no radar cycle received");
+      // Whether tracks arrive (and how fast) is the car/radar/tracks topic status.
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "no radar cycle yet");
     } else if (rejected > 0) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "non-finite inputs rejected");
     } else if (!last_.v_pr_mps) {
@@ -128,6 +139,7 @@ class EstimatorNodelet : public nodelet::Nodelet {
   ros::Publisher pub_;
   ros::Subscriber sub_state_, sub_tracks_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
+  std::unique_ptr<middleway::WatchedTopic> state_watch_, tracks_watch_;  // tasks of updater_
   ros::Timer diag_timer_;
 };
 

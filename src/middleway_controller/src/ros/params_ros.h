@@ -11,6 +11,7 @@
 #include <middleway_common/ros_params.h>
 #include <ros/ros.h>
 
+#include "middleway_controller/core/input_rates.h"
 #include "middleway_controller/core/params.h"
 
 namespace middleway_controller {
@@ -27,6 +28,41 @@ struct VisitSelector {
 struct VisitController {
   template <class C, class V>
   void operator()(C& c, V& v) const { visitControllerParams(c, v); }
+};
+
+struct VisitEstimatorRates {
+  template <class C, class V>
+  void operator()(C& c, V& v) const { visitEstimatorInputRates(c, v); }
+};
+struct VisitSelectorRates {
+  template <class C, class V>
+  void operator()(C& c, V& v) const { visitSelectorInputRates(c, v); }
+};
+struct VisitControllerRates {
+  template <class C, class V>
+  void operator()(C& c, V& v) const { visitControllerInputRates(c, v); }
+};
+
+// A nodelet's start parameters: its core config (also reconfigurable) and its inputs' expected
+// rates (core/input_rates.h, start only), read and validated together so that an unknown name
+// is one the nodelet really does not know.
+template <class Config, class Rates>
+struct StartParams {
+  Config config;
+  Rates rates;
+  middleway::ParamCheck validate() const {
+    middleway::ParamCheck c = config.validate();
+    c.merge(rates.validate());
+    return c;
+  }
+};
+template <class Visit, class VisitRates>
+struct VisitStart {
+  template <class S, class V>
+  void operator()(S& s, V& v) const {
+    Visit{}(s.config, v);
+    VisitRates{}(s.rates, v);
+  }
 };
 
 // Overrides each field whose parameter is set (a wrong type is the reader's error).
@@ -102,6 +138,7 @@ bool readStartParams(const std::string& node, const ros::NodeHandle& pnh, Config
   middleway::ParamReader reader(pnh);
   ReadParams read(reader);
   visit(config, read);
+  reader.declare("diagnostic_period");  // diagnostic_updater's
   if (!middleway::acceptOrFailStart(node, reader, config.validate())) return false;
   reader.warnUnknown();
   WriteParams write(pnh);

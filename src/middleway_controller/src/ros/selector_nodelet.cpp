@@ -9,6 +9,7 @@
 #include <can_to_ros/VehicleState.h>
 #include <can_to_ros/core/drive_mode.h>
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <middleway_common/topic_watch.h>
 #include <dynamic_reconfigure/server.h>
 #include <gps2vsl/VslState.h>
 #include <nodelet/nodelet.h>
@@ -36,11 +37,25 @@ class SelectorNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    SpeedSelectorConfig cfg;  // the defaults (core struct), overridden by parameters
-    if (!readStartParams(getName(), pnh, cfg, VisitSelector{})) return;  // failStart: nothing subscribed
-    apply(cfg);
+    // The defaults (core structs), overridden by parameters.
+    StartParams<SpeedSelectorConfig, SelectorInputRates> params;
+    if (!readStartParams(getName(), pnh, params, VisitStart<VisitSelector, VisitSelectorRates>{}))
+      return;  // failStart: nothing subscribed
+    apply(params.config);
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<SelectorConfig>>(config_mutex_, pnh);
     reconfigure_->setCallback([this](SelectorConfig& c, uint32_t) { configure(c); });
+
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID("middleway_controller");
+    updater_->add("speed selector", this, &SelectorNodelet::diagnose);
+    // Before the subscriptions: their callbacks tick these.
+    const auto watch = [&](const char* topic, const middleway::TopicRate& rate) {
+      return std::make_unique<middleway::WatchedTopic>(nh.resolveName(topic), *updater_, rate);
+    };
+    state_watch_ = watch("car/state", params.rates.car_state);
+    cruise_watch_ = watch("car/cruise", params.rates.cruise);
+    vsl_watch_ = watch("vsl/state", params.rates.vsl_state);
+    pr_watch_ = watch("middleway/prevailing_speed", params.rates.prevailing_speed);
 
     pub_ = nh.advertise<SpeedSetpoint>("middleway/speed_setpoint", 10);
     const auto hints = ros::TransportHints().tcpNoDelay();
@@ -48,10 +63,6 @@ class SelectorNodelet : public nodelet::Nodelet {
     sub_cruise_ = nh.subscribe("car/cruise", 10, &SelectorNodelet::onCruise, this, hints);
     sub_vsl_ = nh.subscribe("vsl/state", 10, &SelectorNodelet::onVsl, this, hints);
     sub_pr_ = nh.subscribe("middleway/prevailing_speed", 10, &SelectorNodelet::onPrevailing, this, hints);
-
-    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    updater_->setHardwareID("middleway_controller");
-    updater_->add("speed selector", this, &SelectorNodelet::diagnose);
     diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
   }
 
@@ -79,6 +90,7 @@ class SelectorNodelet : public nodelet::Nodelet {
   }
 
   void onCruise(const can_to_ros::CruiseState::ConstPtr& msg) {
+    cruise_watch_->tick(msg->header.stamp);
     std::lock_guard<std::mutex> lock(mutex_);
     if (!allFinite({msg->set_speed_mps, msg->header.stamp.toSec()})) {
       ++rejected_nonfinite_;
@@ -89,6 +101,7 @@ class SelectorNodelet : public nodelet::Nodelet {
   }
 
   void onVsl(const gps2vsl::VslState::ConstPtr& msg) {
+    vsl_watch_->tick(msg->header.stamp);
     std::lock_guard<std::mutex> lock(mutex_);
     // A valid state must carry a finite limit; an invalid one may carry NaN by contract.
     if (!std::isfinite(msg->header.stamp.toSec()) || (msg->valid && !std::isfinite(msg->posted_limit_mps))) {
@@ -100,6 +113,7 @@ class SelectorNodelet : public nodelet::Nodelet {
   }
 
   void onPrevailing(const PrevailingSpeed::ConstPtr& msg) {
+    pr_watch_->tick(msg->header.stamp);
     std::lock_guard<std::mutex> lock(mutex_);
     if (!allFinite({msg->v_pr_mps, msg->header.stamp.toSec()})) {
       ++rejected_nonfinite_;
@@ -110,6 +124,7 @@ class SelectorNodelet : public nodelet::Nodelet {
   }
 
   void onVehicleState(const can_to_ros::VehicleState::ConstPtr& msg) {
+    state_watch_->tick(msg->header.stamp);
     const ros::Time received(ros::WallTime::now().toSec());
     auto out = boost::make_shared<SpeedSetpoint>();
     {
@@ -160,7 +175,8 @@ class SelectorNodelet : public nodelet::Nodelet {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!last_) {
-      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no ego speed received");
+      // Whether /car/state arrives (and how fast) is its topic status.
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "no ego speed yet");
       return;
     }
     const bool stale = last_->stale_cruise || last_->stale_radar || last_->stale_vsl;
@@ -191,6 +207,7 @@ class SelectorNodelet : public nodelet::Nodelet {
   ros::Publisher pub_;
   ros::Subscriber sub_state_, sub_cruise_, sub_vsl_, sub_pr_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
+  std::unique_ptr<middleway::WatchedTopic> state_watch_, cruise_watch_, vsl_watch_, pr_watch_;  // updater_'s
   ros::Timer diag_timer_;
 };
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 
+#include "middleway_controller/core/input_rates.h"
 #include "middleway_controller/core/params.h"
 
 using namespace middleway_controller;
@@ -39,14 +40,20 @@ int main() {
   const PrevailingSpeedConfig estimator;
   p.begin("prevailing_speed_estimator", true);
   visitEstimatorParams(estimator, p);
+  const EstimatorInputRates estimator_rates;
+  visitEstimatorInputRates(estimator_rates, p);
   p.end();
   const SpeedSelectorConfig selector;
   p.begin("speed_selector", false);
   visitSelectorParams(selector, p);
+  const SelectorInputRates selector_rates;
+  visitSelectorInputRates(selector_rates, p);
   p.end();
   const SpeedControllerConfig controller;
   p.begin("speed_controller", false);
   visitControllerParams(controller, p);
+  const ControllerInputRates controller_rates;
+  visitControllerInputRates(controller_rates, p);
   p.end();
   std::printf("\n}\n");
   return 0;
