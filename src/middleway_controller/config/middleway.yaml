@@ -71,6 +71,6 @@ speed_controller:
   speed_setpoint_min_rate_hz: 40.0   # /diagnostics only (TopicDiagnostic); start parameter
   speed_setpoint_max_rate_hz: 60.0
   speed_setpoint_max_stamp_age_s: 0.2
-  lead_min_rate_hz: 15.0   # /diagnostics only (TopicDiagnostic); start parameter
-  lead_max_rate_hz: 25.0
+  lead_min_rate_hz: 4.0   # /diagnostics only (TopicDiagnostic); start parameter
+  lead_max_rate_hz: 6.0
   lead_max_stamp_age_s: 0.5

@@ -24,7 +24,7 @@ INPUTS = [
     ("speed_selector", "/vsl/state", VslState, 10.0, 3.0),                        # min 8
     ("speed_selector", "/middleway/prevailing_speed", PrevailingSpeed, 20.0, 5.0),  # min 15
     ("speed_controller", "/middleway/speed_setpoint", SpeedSetpoint, 50.0, 15.0),  # min 40
-    ("speed_controller", "/car/lead", LeadVehicle, 20.0, 5.0),                   # min 15
+    ("speed_controller", "/car/lead", LeadVehicle, 5.0, 1.5),                    # min 4
 ]
 OLD_S = 3.0
 

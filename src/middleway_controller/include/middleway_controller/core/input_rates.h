@@ -1,8 +1,8 @@
 // The nodelets' inputs as diagnostic_updater watches them (TopicDiagnostic: rate and header
 // stamp age on /diagnostics), one struct per nodelet. Diagnostics only: what a nodelet does with
 // a late or missing input is decided by its own ages (max_*_age_s, lead_max_age_s). Rates are the
-// car's (bags/README.md): /car/state 50 Hz, /car/cruise 33 Hz, /car/lead and /car/radar/tracks
-// 20 Hz, /vsl/state 10 Hz (gps2vsl's publish_rate_hz); prevailing_speed one per radar cycle
+// car's (bags/README.md): /car/state 50 Hz, /car/cruise 33 Hz, /car/radar/tracks 20 Hz,
+// /car/lead 5 Hz (DSU_CRUISE 0x365, as openpilot's Toyota interface sends it and middleway_sim emits it), /vsl/state 10 Hz (gps2vsl's publish_rate_hz); prevailing_speed one per radar cycle
 // (20 Hz), speed_setpoint one per /car/state (50 Hz). Start parameters (not reconfigurable).
 // ROS-free.
 #pragma once
@@ -32,7 +32,7 @@ struct SelectorInputRates {
 
 struct ControllerInputRates {
   middleway::TopicRate speed_setpoint{40.0, 60.0, 0.2};
-  middleway::TopicRate lead{15.0, 25.0, 0.5};
+  middleway::TopicRate lead{4.0, 6.0, 0.5};
   middleway::ParamCheck validate() const;
 };
 
