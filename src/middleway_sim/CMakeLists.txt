@@ -22,7 +22,7 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS message_runtime middleway_common std_msgs)
+  CATKIN_DEPENDS can_to_ros gps2vsl message_runtime middleway_common middleway_controller std_msgs)
 
 if(MW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
