@@ -125,12 +125,9 @@ class SimNodelet : public nodelet::Nodelet {
     std::string sender_node = "/accel_command_sender", vsl_node = "/gps2vsl";
     p.get("sender_node", sender_node);
     p.get("vsl_node", vsl_node);
-    if (!ros::param::get(sender_node + "/rate_hz", c.sender_rate_hz))
-      NODELET_WARN("middleway_sim: %s/rate_hz not set: lockstep assumes the sender's %.0f Hz", sender_node.c_str(),
-                   c.sender_rate_hz);
-    if (!ros::param::get(vsl_node + "/publish_rate_hz", c.vsl_rate_hz))
-      NODELET_WARN("middleway_sim: %s/publish_rate_hz not set: lockstep assumes gps2vsl's %.0f Hz", vsl_node.c_str(),
-                   c.vsl_rate_hz);
+    // Not set: the node runs at its own default, which sim_node_config.h takes from its struct.
+    ros::param::get(sender_node + "/rate_hz", c.sender_rate_hz);
+    ros::param::get(vsl_node + "/publish_rate_hz", c.vsl_rate_hz);
     p.warnUnknown();
     if (!middleway::acceptOrFailStart(getName(), p, validate(c))) return;
     try {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <can_to_ros/core/accel_command.h>
+#include <gps2vsl/core/node_config.hpp>
 #include <middleway_common/param_check.h>
 
 #include "middleway_sim/core/leader_profile.h"
@@ -28,8 +30,10 @@ struct SimNodeConfig {
   double progress_period_s = 30.0;   // a progress line every this many simulated seconds
   double wait_for_stack_s = 60.0;    // wall seconds for the stack to come up
   double step_timeout_s = 10.0;      // wall seconds a step waits for the stack before it gives up
-  double sender_rate_hz = 30.0;      // the ACC_CONTROL sender's tick (lockstep; read from its node)
-  double vsl_rate_hz = 10.0;         // gps2vsl's /vsl/state tick (lockstep; read from its node)
+  // The ticks lockstep waits for: the nodes' own parameters when set, else their own defaults
+  // (the owning packages' core structs, not a copy).
+  double sender_rate_hz = can_to_ros::AccelSenderConfig{}.rate_hz;  // ACC_CONTROL sender
+  double vsl_rate_hz = gps2vsl::NodeConfig{}.publish_rate_hz;       // gps2vsl's /vsl/state
   bool wait_for_controller = true;   // false: drive without middleway_controller (no state to wait for)
   bool shutdown_at_end = true;       // end the process (and the launch) when the drive ends
   int seed = 1;
