@@ -10,8 +10,11 @@ catkin_package()
 catkin_install_python(PROGRAMS tools/study tools/station_fit tools/benchmark tools/plot_study tools/string_scenario
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# End-to-end tests on a short window (test/test_study.py; ~90 s on 2 cores).
-if(CATKIN_ENABLE_TESTING)
+# End-to-end tests on a short window (test/test_study.py; ~90 s on 2 cores). Not in the sanitizer
+# build (MW_SANITIZE): it builds no ROS layer, so no pipeline binding for the runs.
+#catkin_lint: ignore_once cmake_unused_option
+option(MW_SANITIZE "the workspace's sanitizer build (scripts/test.sh)" OFF)
+if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
   add_test(NAME ${PROJECT_NAME}_test_study
     COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_study.py)
   set_tests_properties(${PROJECT_NAME}_test_study PROPERTIES TIMEOUT 400)
