@@ -201,22 +201,8 @@ class ControllerNodelet : public nodelet::Nodelet {
   }
 
   static void fillFromOutput(const ControlOutput& out, MiddlewayState& s) {
-    s.mode = static_cast<uint8_t>(out.mode);
+    copyControlOutput(out, s);
     s.mode_name = modeName(out.mode);
-    s.v_ramp_mps = out.v_ramp_mps;
-    s.u_nom_mps2 = out.u_nom_mps2;
-    s.u_safe_mps2 = out.cbf.u_safe_mps2;
-    s.u_tg_mps2 = out.cbf.u_tg_mps2;
-    s.u_ca_mps2 = out.cbf.u_ca_mps2;
-    s.u_mps2 = out.u_mps2;
-    s.lead_valid = out.cbf.lead_used;
-    s.lead_stale_propagated = out.cbf.lead_used && out.cbf.lead_stale;
-    s.gap_m = out.cbf.gap_m;
-    s.v_lead_mps = out.cbf.v_lead_mps;
-    s.hold_back = out.cbf.hold_back;
-    s.hold_back_reason = out.cbf.hold_back_reason;
-    s.fcw = out.fcw.fcw;
-    s.fcw_reason = out.fcw.reason;
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {

@@ -70,6 +70,27 @@ struct ControlOutput {
   FcwOutput fcw;
 };
 
+// The cycle's outputs into a state record with the fields of MiddlewayState: the one copy, for
+// the controller nodelet (the message) and MiddlewayPipeline (its result struct).
+template <class State>
+void copyControlOutput(const ControlOutput& out, State& s) {
+  s.mode = static_cast<decltype(s.mode)>(out.mode);
+  s.v_ramp_mps = out.v_ramp_mps;
+  s.u_nom_mps2 = out.u_nom_mps2;
+  s.u_safe_mps2 = out.cbf.u_safe_mps2;
+  s.u_tg_mps2 = out.cbf.u_tg_mps2;
+  s.u_ca_mps2 = out.cbf.u_ca_mps2;
+  s.u_mps2 = out.u_mps2;
+  s.lead_valid = out.cbf.lead_used;
+  s.lead_stale_propagated = out.cbf.lead_used && out.cbf.lead_stale;
+  s.gap_m = out.cbf.gap_m;
+  s.v_lead_mps = out.cbf.v_lead_mps;
+  s.hold_back = out.cbf.hold_back;
+  s.hold_back_reason = out.cbf.hold_back_reason;
+  s.fcw = out.fcw.fcw;
+  s.fcw_reason = out.fcw.reason;
+}
+
 class SpeedController {
  public:
   explicit SpeedController(SpeedControllerConfig config = {});
