@@ -51,13 +51,19 @@ target_link_libraries(${PROJECT_NAME}_core PUBLIC ${GeographicLib_LIBRARIES} ${M
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 
+# Many controlled vehicles in a traffic simulator (middleway_sumo): the radar model and the
+# controller's MiddlewayPipeline per vehicle, one call per step (core/fleet.h).
+add_library(${PROJECT_NAME}_fleet src/core/fleet.cpp)
+target_link_libraries(${PROJECT_NAME}_fleet PUBLIC ${PROJECT_NAME}_core ${middleway_controller_LIBRARIES})
+target_compile_options(${PROJECT_NAME}_fleet PRIVATE -Wall -Wextra)
+
 add_executable(derive_vsl_schedule src/tools/derive_vsl_schedule.cpp)
 target_link_libraries(derive_vsl_schedule ${PROJECT_NAME}_core)
 # The node's own parsers on a drive's inputs, run by `drive` before anything starts.
 add_executable(check_drive_inputs src/tools/check_drive_inputs.cpp)
 target_link_libraries(check_drive_inputs ${PROJECT_NAME}_core)
 
-install(TARGETS ${PROJECT_NAME}_core
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_fleet
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -110,6 +116,18 @@ if(NOT MW_SANITIZE)
           LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
           RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
   install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+  # Python binding of the radar model's constants and the fleet: middleway_sim.fleet, next to
+  # the messages in devel's python path (and installed there), as middleway_controller.pipeline.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  set_target_properties(${PROJECT_NAME}_core ${PROJECT_NAME}_fleet PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_library(${PROJECT_NAME}_fleet_py MODULE src/py/fleet_module.cpp)
+  target_link_libraries(${PROJECT_NAME}_fleet_py PRIVATE ${PROJECT_NAME}_fleet pybind11::module)
+  set_target_properties(${PROJECT_NAME}_fleet_py PROPERTIES OUTPUT_NAME fleet PREFIX ""
+    SUFFIX ".${Python3_SOABI}${CMAKE_SHARED_MODULE_SUFFIX}" CXX_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+  install(TARGETS ${PROJECT_NAME}_fleet_py LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
   install(DIRECTORY test/scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
 
   catkin_install_python(PROGRAMS scripts/bench_speed scripts/budget scripts/determinism_check scripts/downsample_bag.py

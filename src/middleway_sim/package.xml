@@ -22,6 +22,7 @@
   <depend>gps2vsl</depend>
   <depend>middleway_controller</depend>
   <build_depend>message_generation</build_depend>
+  <build_depend>pybind11-dev</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <depend>geographiclib</depend>
   <depend>nlohmann-json</depend>

@@ -1,5 +1,11 @@
 """One run: the corridor window in SUMO (libsumo, in process, 0.1 s steps) with a share p of
-the inflow driven by MiddlewayPipeline at 10 Hz. Returns the run's metrics (one table row)."""
+the inflow driven by MiddlewayPipeline at 10 Hz. Returns the run's metrics (one table row).
+
+Per step, Python makes four kinds of libsumo call: the step, one fetch of every vehicle's
+variable subscription (position, speed, acceleration, road; for the controlled vehicles also
+SUMO's leader and follower), one call of the C++ fleet (middleway_sim.fleet: each controlled
+vehicle's radar view by middleway_sim's RadarModel, lead, posted limit, MiddlewayPipeline cycle
+and metrics), and one setSpeed per controlled vehicle."""
 import bisect
 import csv
 import math
@@ -11,7 +17,7 @@ from dataclasses import dataclass
 from . import corridor as C
 from .env import setup, sumo_binary
 from .network import Network
-from .radar import LEAD_MAX_RANGE_M, Radar
+from .radar import lead_max_range_m
 
 STEP_S = 0.1
 RADAR_PERIOD_S = 0.05          # the TSS2 radar's 20 Hz: two cycles per 0.1 s step
@@ -22,6 +28,9 @@ PAPER_RULE_TOL_MPS = 0.5       # paper's figure rule: |v - v_vsl| <= tol is "at"
 HARD_BRAKE_MPS2 = -3.0
 STATION_HALF_WIDTH_M = 50.0    # simulated station speed: vehicles within +-50 m of the station
 MIN_GAP_M = 2.5                # the controlled vType's minGap (network.CONTROLLED_VTYPE)
+HEADWAY_MIN_SPEED_MPS = 1.0    # time headway only counted above this speed
+FOLLOWER_RANGE_M = 60.0        # "directly behind": SUMO's follower within this distance
+LF_SAMPLE_EVERY = 50           # steps between two timings of the leader/follower searches
 
 
 @dataclass
@@ -56,44 +65,78 @@ def load_schedule(path):
     return sched
 
 
-def posted_mph(sched, gantry, t_unix):
-    rows = sched.get(gantry)
-    if not rows or t_unix < rows[0][0]:
-        return float("nan")
-    val = rows[0][1]
-    for t, mph in rows:
-        if t > t_unix:
-            break
-        val = mph
-    return val
-
-
 class Metrics:
+    """The all-vehicle metrics (sampled at 1 Hz) and the run's counts; the controlled vehicles'
+    per-step metrics are the fleet's (FleetMetrics, the same rules in C++)."""
+
     def __init__(self):
-        self.mode_steps = [0] * 5
-        self.paper_steps = {"below": 0, "at": 0, "above": 0}
-        self.ctrl_steps = 0
-        self.ctrl_compliant = 0
         self.all_samples = 0
         self.all_compliant = 0
         self.all_limited = 0
         self.all_speed_sum = 0.0
-        self.min_gap_m = math.inf
-        self.min_headway_s = math.inf
         self.collisions = 0
-        self.hard_brakes_behind = 0
         self.arrived_end = 0
         self.travel_times = []
-        self.seg_speeds = {}     # (segment, sample) -> speeds
+        self.seg = {}            # 1 km segment -> [n, sum, sum of squares] of sampled speeds
         self.teleports = 0
-        self.fcw_events = 0      # rising edges of the controlled vehicles' forward-collision warning
+        self.ctrl = None         # the fleet's metrics at the end
+
+
+class PostedLimits:
+    """The posted limit of each gantry (sorted by x) at a time, in m/s (NaN: none yet)."""
+
+    def __init__(self, sched, gantry_ids):
+        import numpy as np
+        self.np = np
+        self.rows = [sched.get(g, []) for g in gantry_ids]
+        self.times = [[t for t, _ in r] for r in self.rows]
+
+    def at(self, t_unix):
+        out = self.np.full(len(self.rows), math.nan)
+        for i, (ts, rows) in enumerate(zip(self.times, self.rows)):
+            j = bisect.bisect_right(ts, t_unix) - 1   # the last change at or before t (posted_mph's rule)
+            if j >= 0:
+                out[i] = rows[j][1] * C.MPS_PER_MPH
+        return out
+
+
+def make_fleet(traci, tc, drive_mode, leftmost_lane_id, visible_roads="m:", sampled_roads="m"):
+    """The C++ fleet (middleway_sim.fleet): radar model + MiddlewayPipeline per controlled vehicle.
+    The lane geometry (width, lateral position of the leftmost lane) is read from the network.
+    The radar sees the vehicles on roads whose id starts with one of visible_roads (the main
+    line "m..." and junctions ":...", not the ramps); the 1 Hz metrics sample sampled_roads."""
+    from middleway_sim.fleet import Fleet
+    shape = traci.lane.getShape(leftmost_lane_id)
+    return Fleet(drive_mode=drive_mode, set_speed_mps=SET_SPEED_MPS, step_s=STEP_S, radar_period_s=RADAR_PERIOD_S,
+                 sim_lane_width_m=traci.lane.getWidth(leftmost_lane_id), leftmost_lane_y_m=shape[0][1],
+                 min_gap_m=MIN_GAP_M, paper_rule_tol_mps=PAPER_RULE_TOL_MPS, hard_brake_mps2=HARD_BRAKE_MPS2,
+                 headway_min_speed_mps=HEADWAY_MIN_SPEED_MPS,
+                 var_ids={"position": tc.VAR_POSITION, "speed": tc.VAR_SPEED, "acceleration": tc.VAR_ACCELERATION,
+                          "road_id": tc.VAR_ROAD_ID, "leader": tc.VAR_LEADER, "follower": tc.VAR_FOLLOWER},
+                 speed_of=traci.vehicle.getSpeed, visible_roads=visible_roads, sampled_roads=sampled_roads)
+
+
+VARS_ALL = ("VAR_POSITION", "VAR_SPEED", "VAR_ACCELERATION", "VAR_ROAD_ID")
+
+
+def subscribe_departed(traci, tc, fleet, vid, controlled, radar_seed):
+    """A departed vehicle: its variable subscription (controlled: also SUMO's leader within the
+    ACC's range and its follower) and its place in the fleet."""
+    vars_all = [getattr(tc, v) for v in VARS_ALL]
+    if controlled:
+        traci.vehicle.subscribe(vid, vars_all + [tc.VAR_LEADER, tc.VAR_FOLLOWER],
+                                parameters={tc.VAR_LEADER: lead_max_range_m(), tc.VAR_FOLLOWER: FOLLOWER_RANGE_M})
+        traci.vehicle.setSpeedMode(vid, 0)   # SUMO's safety checks off: the barrier keeps the gap
+    else:
+        traci.vehicle.subscribe(vid, vars_all)
+    fleet.add(vid, traci.vehicle.getLength(vid), controlled, radar_seed)
 
 
 def run(cfg: RunConfig, trace=None):
     setup()
     import libsumo as traci
+    import numpy as np
     from libsumo import constants as tc
-    from middleway_controller.pipeline import Config, DriveMode, Pipeline, RadarTrack
 
     if not (0.0 <= cfg.penetration <= 1.0):
         raise ValueError("penetration %r outside [0, 1]" % cfg.penetration)
@@ -105,31 +148,30 @@ def run(cfg: RunConfig, trace=None):
     t0 = cfg.start_unix if cfg.start_unix is not None else rds.times_unix[0]
     dur = cfg.duration_s if cfg.duration_s is not None else rds.times_unix[-1] - t0
     net = Network(rds, gantries, cfg.mm_hi, cfg.mm_lo, t0, t0 + dur).write(cfg.work_dir, cfg.penetration)
-    g_x = [(net.x(mm), g) for g, mm in net.gantries()]
-    g_x.sort()
-    g_xs = [gx for gx, _ in g_x]
-    g_ids = [g for _, g in g_x]
+    g_x = sorted((net.x(mm), g) for g, mm in net.gantries())
+    g_xs = np.array([gx for gx, _ in g_x])
+    limits = PostedLimits(sched, [g for _, g in g_x])
     traci.start([sumo_binary("sumo"), "-n", net.net_file, "-r", net.routes_file, "-a", net.add_file,
                  "--step-length", str(STEP_S), "--seed", str(cfg.seed), "--begin", "0", "--end", str(dur),
                  "--collision.action", "remove", "--collision.check-junctions", "true",
                  "--collision.mingap-factor", "0", "--no-step-log", "true", "--no-warnings", "true",
                  "--time-to-teleport", "300", "--default.speeddev", "0"])
     m = Metrics()
-    pipelines, radars, depart_t = {}, {}, {}
-    fcw_on = set()  # controlled vehicles whose forward-collision warning is on
-    drive_mode = DriveMode(STYLES[cfg.style])
-    length_of = {}
+    depart_t = {}
+    controlled = set()
     end_edge = net.main_edges[-1]
     x_end = net.x(cfg.mm_lo)
     seg_m = 1000.0
     st_sorted = sorted((net.x(mm), mm) for mm in net.stations)
-    st_xs = [sx for sx, _ in st_sorted]
-    st_mm = [mm for _, mm in st_sorted]
     station_acc = {}    # (mm, bin) -> [sum, n]
-    cost = {"sumo_s": 0.0, "ctrl_s": 0.0, "ctrl_vehicle_steps": 0, "steps": 0, "pipeline_s": 0.0}
-    vars_all = [tc.VAR_POSITION, tc.VAR_SPEED, tc.VAR_ACCELERATION, tc.VAR_LENGTH, tc.VAR_ROAD_ID]
+    cost = {"sumo_s": 0.0, "fetch_s": 0.0, "fleet_s": 0.0, "command_s": 0.0, "metrics_s": 0.0,
+            "ctrl_vehicle_steps": 0, "steps": 0, "ctrl_steps": 0,
+            "lf_s": 0.0, "lf_samples": 0, "lf_sampled_vehicle_steps": 0}
+    sample_every = int(round(SAMPLE_PERIOD_S / STEP_S))
     step = 0
     try:
+        fleet = make_fleet(traci, tc, STYLES[cfg.style], "%s_%d" % (net.main_edges[0], C.LANES - 1))
+        fleet.set_gantries(list(g_xs))
         while traci.simulation.getMinExpectedNumber() > 0 or step * STEP_S < dur:
             if step * STEP_S >= dur:
                 break
@@ -142,102 +184,74 @@ def run(cfg: RunConfig, trace=None):
             t_sim = traci.simulation.getTime()
             stamp = t0 + t_sim
             for vid in traci.simulation.getDepartedIDList():
-                traci.vehicle.subscribe(vid, vars_all)
                 depart_t[vid] = t_sim
-                if traci.vehicle.getTypeID(vid).startswith("middleway"):
-                    traci.vehicle.setSpeedMode(vid, 0)   # SUMO's safety checks off: the barrier keeps the gap
-                    pipelines[vid] = Pipeline(Config())
-                    radars[vid] = Radar(zlib.crc32(("%d/%s" % (cfg.seed, vid)).encode()), RadarTrack)
-            for vid in traci.simulation.getArrivedIDList():
+                ctl = traci.vehicle.getTypeID(vid).startswith("middleway")
+                if ctl:
+                    controlled.add(vid)
+                subscribe_departed(traci, tc, fleet, vid, ctl, zlib.crc32(("%d/%s" % (cfg.seed, vid)).encode()))
+            arrived = traci.simulation.getArrivedIDList()
+            for vid in arrived:
+                if vid in controlled:
+                    controlled.discard(vid)
+                    fleet.remove(vid)
                 if vid in depart_t:
-                    pipelines.pop(vid, None)
-                    radars.pop(vid, None)
-                    fcw_on.discard(vid)
+                    m.travel_times.append(t_sim - depart_t.pop(vid))
             m.collisions += len(traci.simulation.getCollisions())
             m.teleports += traci.simulation.getStartingTeleportNumber()
-            arrived = traci.simulation.getArrivedIDList()
-            state = traci.vehicle.getAllSubscriptionResults()
-            for vid in arrived:
-                if vid in depart_t:
-                    dt = t_sim - depart_t.pop(vid)
-                    m.travel_times.append(dt)
             m.arrived_end += sum(1 for vid in arrived if ("_" + end_edge + "_") in vid)
-            # controlled vehicles: radar, lead, gantry, pipeline, command
-            c0 = time.perf_counter()
-            if pipelines:
-                main = sorted((s[tc.VAR_POSITION][0], vid, s[tc.VAR_POSITION][1], s[tc.VAR_LENGTH], s[tc.VAR_SPEED])
-                              for vid, s in state.items() if s[tc.VAR_ROAD_ID].startswith(("m", ":")))
-                main_x = [o[0] for o in main]
-                for vid, p in pipelines.items():
-                    s = state.get(vid)
-                    if s is None:
-                        continue
-                    x, y = s[tc.VAR_POSITION]
-                    v = s[tc.VAR_SPEED]
-                    gi = bisect.bisect_right(g_xs, x) - 1
-                    gantry = g_ids[gi] if gi >= 0 else None
-                    limit_mph = posted_mph(sched, gantry, stamp) if gantry is not None else float("nan")
-                    vsl_ok = math.isfinite(limit_mph)
-                    st, lead = drive_controlled(traci, tc, vid, p, radars[vid], state, main, main_x, stamp,
-                                                limit_mph, drive_mode, cost)
-                    cost["ctrl_vehicle_steps"] += 1
-                    # per-step metrics of the controlled vehicles
-                    m.ctrl_steps += 1
-                    m.mode_steps[int(st.mode)] += 1
-                    if st.fcw and vid not in fcw_on:
-                        m.fcw_events += 1
-                        fcw_on.add(vid)
-                    elif not st.fcw:
-                        fcw_on.discard(vid)
-                    if vsl_ok:
-                        vl = limit_mph * C.MPS_PER_MPH
-                        if v < vl - PAPER_RULE_TOL_MPS:
-                            m.paper_steps["below"] += 1
-                        elif v <= vl + PAPER_RULE_TOL_MPS:
-                            m.paper_steps["at"] += 1
-                        else:
-                            m.paper_steps["above"] += 1
-                        if v <= vl + PAPER_RULE_TOL_MPS:
-                            m.ctrl_compliant += 1
-                    if lead and lead[0]:
-                        gap = lead[1] + MIN_GAP_M  # bumper to bumper (getLeader leaves out minGap)
-                        m.min_gap_m = min(m.min_gap_m, gap)
-                        if v > 1.0:
-                            m.min_headway_s = min(m.min_headway_s, gap / v)
-                    if trace is not None:
-                        trace(vid, t_sim, x, v, st)
-                    # hard braking of the human directly behind
-                    fol = traci.vehicle.getFollower(vid, 60.0)
-                    if fol and fol[0] and fol[0] in state and fol[0] not in pipelines:
-                        if state[fol[0]][tc.VAR_ACCELERATION] < HARD_BRAKE_MPS2:
-                            m.hard_brakes_behind += 1
-            cost["ctrl_s"] += time.perf_counter() - c0
-            # all vehicles, sampled
-            if step % int(round(SAMPLE_PERIOD_S / STEP_S)) == 0:
-                k = int(t_sim // SAMPLE_PERIOD_S)
-                bin_i = int(t_sim // 30.0)
-                for vid, s in state.items():
-                    x, y = s[tc.VAR_POSITION]
-                    v = s[tc.VAR_SPEED]
-                    if not s[tc.VAR_ROAD_ID].startswith("m"):  # ramps and junctions
-                        continue
-                    m.all_samples += 1
-                    m.all_speed_sum += v
-                    gi = bisect.bisect_right(g_xs, x) - 1
-                    gantry = g_ids[gi] if gi >= 0 else None
-                    lim = posted_mph(sched, gantry, stamp) if gantry is not None else float("nan")
-                    if math.isfinite(lim):
-                        m.all_limited += 1
-                        if v <= lim * C.MPS_PER_MPH + PAPER_RULE_TOL_MPS:
-                            m.all_compliant += 1
-                    m.seg_speeds.setdefault(int(x // seg_m), []).append(v)
-                    if cfg.record_stations:
-                        j = bisect.bisect_left(st_xs, x - STATION_HALF_WIDTH_M)
-                        while j < len(st_xs) and st_xs[j] <= x + STATION_HALF_WIDTH_M:
-                            a = station_acc.setdefault((st_mm[j], bin_i), [0.0, 0])
-                            a[0] += v
-                            a[1] += 1
-                            j += 1
+            sample = step % sample_every == 0
+            if not controlled and not sample:
+                continue
+            # every vehicle's subscription (the controlled vehicles' radar needs it each step)
+            f0 = time.perf_counter()
+            state = traci.vehicle.getAllSubscriptionResults()
+            lim = limits.at(stamp)
+            f1 = time.perf_counter()
+            # controlled vehicles: radar, lead, gantry, pipeline, metrics (C++), then the commands
+            names, speeds, states, xs, vs = fleet.step(stamp, state, lim, trace is not None, sample)
+            f2 = time.perf_counter()
+            set_speed = traci.vehicle.setSpeed
+            for vid, v in zip(names, speeds):
+                set_speed(vid, v)
+            f3 = time.perf_counter()
+            if controlled:
+                cost["fetch_s"] += f1 - f0
+                cost["ctrl_steps"] += 1
+                cost["ctrl_vehicle_steps"] += len(names)
+            else:
+                cost["metrics_s"] += f1 - f0
+            cost["fleet_s"] += f2 - f1
+            cost["command_s"] += f3 - f2
+            if names and step % LF_SAMPLE_EVERY == 0:
+                lead_range_m = lead_max_range_m()
+                # SUMO computes the subscribed leader/follower inside its step: time the same
+                # searches (the getters) now and then, to move their cost to the controlled side
+                l0 = time.perf_counter()
+                for vid in names:
+                    traci.vehicle.getLeader(vid, lead_range_m)
+                    traci.vehicle.getFollower(vid, FOLLOWER_RANGE_M)
+                cost["lf_s"] += time.perf_counter() - l0
+                cost["lf_samples"] += 1
+                cost["lf_sampled_vehicle_steps"] += len(names)
+            if trace is not None:
+                for vid, st in zip(names, states):
+                    s = state[vid]
+                    trace(vid, t_sim, s[tc.VAR_POSITION][0], s[tc.VAR_SPEED], st)
+            if sample:
+                # all vehicles on the main line, sampled (vectorised)
+                s0 = time.perf_counter()
+                _sample(m, xs, vs, g_xs, lim, seg_m)
+                if cfg.record_stations:
+                    bin_i = int(t_sim // 30.0)
+                    for sx, mm in st_sorted:
+                        near = (xs - STATION_HALF_WIDTH_M <= sx) & (sx <= xs + STATION_HALF_WIDTH_M)
+                        n = int(near.sum())
+                        if n:
+                            a = station_acc.setdefault((mm, bin_i), [0.0, 0])
+                            a[0] += float(vs[near].sum())
+                            a[1] += n
+                cost["metrics_s"] += time.perf_counter() - s0
+        m.ctrl = fleet.metrics
     finally:
         traci.close()
     row = _row(cfg, rds, m, dur, x_end)
@@ -248,77 +262,70 @@ def run(cfg: RunConfig, trace=None):
     return row
 
 
-def drive_controlled(traci, tc, vid, p, radar, state, main, main_x, stamp, limit_mph, drive_mode, cost,
-                     set_speed_mps=SET_SPEED_MPS):
-    """One 10 Hz cycle of a controlled vehicle: what its car would publish (cruise engaged at
-    the driver's set speed, the posted limit of its gantry, the ACC lead, two radar cycles at
-    20 Hz), one MiddlewayPipeline cycle, and its command as the next step's speed (SUMO's
-    checks are off for it: speed mode 0). main: (x, id, y, length, v) of the vehicles on the
-    main line sorted by x, main_x their x. Returns (pipeline state, SUMO leader)."""
-    s = state[vid]
-    x, y = s[tc.VAR_POSITION]
-    v = s[tc.VAR_SPEED]
-    i0 = bisect.bisect_right(main_x, x)
-    i1 = bisect.bisect_right(main_x, x + 160.0)
-    others = [(o[1], o[0], o[2], o[3], o[4]) for o in main[i0:i1] if o[1] != vid]
-    lead = traci.vehicle.getLeader(vid, LEAD_MAX_RANGE_M)
-    p0 = time.perf_counter()
-    p.add_cruise(stamp, True, set_speed_mps)
-    vsl_ok = math.isfinite(limit_mph)
-    p.add_vsl(stamp, vsl_ok, vsl_ok, limit_mph * C.MPS_PER_MPH if vsl_ok else float("nan"))
-    if lead and lead[0]:
-        gap = lead[1] + MIN_GAP_M  # getLeader's gap excludes the follower's minGap
-        lv = state[lead[0]][tc.VAR_SPEED] if lead[0] in state else traci.vehicle.getSpeed(lead[0])
-        p.add_lead(stamp, True, gap, lv - v)
-    else:
-        p.add_lead(stamp, False, 252.0, 0.0)
-    p.add_radar_cycle(stamp - RADAR_PERIOD_S, radar.scan(x, y, v, others))
-    p.add_radar_cycle(stamp, radar.scan(x, y, v, others))
-    st = p.add_vehicle_state(stamp, v, drive_mode)
-    cost["pipeline_s"] += time.perf_counter() - p0
-    u = st.u_mps2 if (st is not None and st.command_published) else 0.0
-    traci.vehicle.setSpeed(vid, max(0.0, v + u * STEP_S))
-    return st, lead
+def _sample(m, xs, vs, g_xs, lim_mps, seg_m):
+    """One 1 Hz sample of the vehicles on main-line edges: speed sums, VSL compliance against
+    the limit of the last gantry passed, speeds per 1 km segment."""
+    import numpy as np
+    if len(xs) == 0:
+        return
+    m.all_samples += len(xs)
+    m.all_speed_sum += float(vs.sum())
+    gi = np.searchsorted(g_xs, xs, side="right") - 1
+    lim = np.where(gi >= 0, lim_mps[np.clip(gi, 0, None)], np.nan) if len(g_xs) else np.full(len(xs), np.nan)
+    ok = np.isfinite(lim)
+    m.all_limited += int(ok.sum())
+    m.all_compliant += int((vs[ok] <= lim[ok] + PAPER_RULE_TOL_MPS).sum())
+    seg = np.floor_divide(xs, seg_m).astype(np.int64)
+    for k in np.unique(seg):
+        v = vs[seg == k]
+        a = m.seg.setdefault(int(k), [0, 0.0, 0.0])
+        a[0] += len(v)
+        a[1] += float(v.sum())
+        a[2] += float((v * v).sum())
 
 
-def _std(xs):
-    if len(xs) < 2:
+def _std(n, total, total_sq):
+    """Sample standard deviation from the count, sum and sum of squares."""
+    if n < 2:
         return float("nan")
-    mu = sum(xs) / len(xs)
-    return math.sqrt(sum((x - mu) ** 2 for x in xs) / (len(xs) - 1))
+    return math.sqrt(max(0.0, (total_sq - total * total / n) / (n - 1)))
 
 
 def _row(cfg, rds, m, dur, x_end):
-    n = max(1, m.ctrl_steps)
-    paper_n = max(1, sum(m.paper_steps.values()))
-    segs = sorted(m.seg_speeds)
-    seg_std = [_std(m.seg_speeds[s]) for s in segs]
+    c = m.ctrl
+    ctrl_steps = c["ctrl_steps"]
+    n = max(1, ctrl_steps)
+    paper_n = max(1, c["paper_below"] + c["paper_at"] + c["paper_above"])
+    segs = sorted(m.seg)
+    seg_std = [_std(*m.seg[s]) for s in segs]
     half = len(seg_std) // 2
     up = [s for s in seg_std[:half] if math.isfinite(s)]
     down = [s for s in seg_std[half:] if math.isfinite(s)]
+    total = [sum(m.seg[s][i] for s in segs) for i in range(3)]
     nan = float("nan")
+    modes = c["mode_steps"]
     return {
         "day": rds.day, "penetration": cfg.penetration, "style": cfg.style, "seed": cfg.seed,
-        "duration_s": dur, "controlled_vehicle_s": round(m.ctrl_steps * STEP_S, 3),
-        "share_mode_normal": m.mode_steps[1] / n if m.ctrl_steps else nan,
-        "share_mode_vsl": m.mode_steps[2] / n if m.ctrl_steps else nan,
-        "share_mode_middleway": m.mode_steps[3] / n if m.ctrl_steps else nan,
-        "share_mode_cbf": m.mode_steps[4] / n if m.ctrl_steps else nan,
-        "share_paper_below": m.paper_steps["below"] / paper_n if m.ctrl_steps else nan,
-        "share_paper_at": m.paper_steps["at"] / paper_n if m.ctrl_steps else nan,
-        "share_paper_above": m.paper_steps["above"] / paper_n if m.ctrl_steps else nan,
-        "vsl_compliance_controlled": m.ctrl_compliant / paper_n if m.ctrl_steps else nan,
+        "duration_s": dur, "controlled_vehicle_s": round(ctrl_steps * STEP_S, 3),
+        "share_mode_normal": modes[1] / n if ctrl_steps else nan,
+        "share_mode_vsl": modes[2] / n if ctrl_steps else nan,
+        "share_mode_middleway": modes[3] / n if ctrl_steps else nan,
+        "share_mode_cbf": modes[4] / n if ctrl_steps else nan,
+        "share_paper_below": c["paper_below"] / paper_n if ctrl_steps else nan,
+        "share_paper_at": c["paper_at"] / paper_n if ctrl_steps else nan,
+        "share_paper_above": c["paper_above"] / paper_n if ctrl_steps else nan,
+        "vsl_compliance_controlled": c["ctrl_compliant"] / paper_n if ctrl_steps else nan,
         "vsl_compliance_all": m.all_compliant / m.all_limited if m.all_limited else nan,
         "mean_speed_mps": m.all_speed_sum / max(1, m.all_samples),
         "mean_travel_time_s": sum(m.travel_times) / len(m.travel_times) if m.travel_times else nan,
         "out_per_hour": m.arrived_end / (dur / 3600.0),
-        "min_gap_m": m.min_gap_m if math.isfinite(m.min_gap_m) else nan,
-        "min_time_headway_s": m.min_headway_s if math.isfinite(m.min_headway_s) else nan,
+        "min_gap_m": c["min_gap_m"] if math.isfinite(c["min_gap_m"]) else nan,
+        "min_time_headway_s": c["min_headway_s"] if math.isfinite(c["min_headway_s"]) else nan,
         "collisions": m.collisions,
         "teleports": m.teleports,
-        "fcw_events": m.fcw_events,
-        "hard_brakes_behind_controlled": m.hard_brakes_behind,
-        "speed_std_mps": _std([v for s in segs for v in m.seg_speeds[s]]),
+        "fcw_events": c["fcw_events"],
+        "hard_brakes_behind_controlled": c["hard_brakes_behind"],
+        "speed_std_mps": _std(*total),
         "speed_std_upstream_mps": sum(up) / len(up) if up else nan,
         "speed_std_downstream_mps": sum(down) / len(down) if down else nan,
         "error": "",

@@ -15,8 +15,7 @@ import subprocess
 
 from . import corridor as C
 from .env import setup, sumo_binary
-from .radar import Radar
-from .simulation import STEP_S, STYLES, drive_controlled
+from .simulation import STEP_S, STYLES, make_fleet, subscribe_departed
 
 ROAD_M = 12000.0
 FAST_MPS = 31.0
@@ -56,8 +55,8 @@ def run_string(style, n, duration_s, work, seed=1, variant="ahead"):
     """Returns {member index (0 = front): [(t, x, v, v_des, mode), ...]} and the limit in m/s."""
     setup()
     import libsumo as traci
+    import numpy as np
     from libsumo import constants as tc
-    from middleway_controller.pipeline import Config, DriveMode, Pipeline, RadarTrack
 
     if variant not in ("ahead", "alongside"):
         raise ValueError("variant %r: ahead or alongside" % variant)
@@ -78,36 +77,33 @@ def run_string(style, n, duration_s, work, seed=1, variant="ahead"):
             traci.vehicle.add("h%d" % k, "r", typeID="fast", departLane=str(k % 4),
                               departPos=str(x_front + 40.0 + 25.0 * k), departSpeed=str(FAST_MPS))
         traci.simulationStep()
-        pipes, radars = {}, {}
-        for i, vid in enumerate(members):
-            traci.vehicle.setSpeedMode(vid, 0)
-            traci.vehicle.setLaneChangeMode(vid, 0)  # the string stays in its lane
-            pipes[vid] = Pipeline(Config())
-            radars[vid] = Radar(1000 * seed + i, RadarTrack)
+        # one road ("road"), the posted limit everywhere: one gantry before the road's start
+        fleet = make_fleet(traci, tc, STYLES[style], "road_3", visible_roads="r:", sampled_roads="")
+        fleet.set_gantries([-1.0])
+        limits = np.array([v_gr])
+        index = {vid: i for i, vid in enumerate(members)}
         subscribed = set()
+        for i, vid in enumerate(members):
+            traci.vehicle.setLaneChangeMode(vid, 0)  # the string stays in its lane
         trace = {i: [] for i in range(n)}
-        cost = {"pipeline_s": 0.0}
-        dm = DriveMode(STYLES[style])
         t = 0.0
         collisions = 0
         while t < duration_s:
             for vid in traci.vehicle.getIDList():
                 if vid not in subscribed:
-                    traci.vehicle.subscribe(vid, [tc.VAR_POSITION, tc.VAR_SPEED, tc.VAR_LENGTH])
+                    subscribe_departed(traci, tc, fleet, vid, vid in index, 1000 * seed + index.get(vid, 0))
                     subscribed.add(vid)
             traci.simulationStep()
             t = traci.simulation.getTime()
             collisions += len(traci.simulation.getCollisions())
             state = traci.vehicle.getAllSubscriptionResults()
-            main = sorted((s[tc.VAR_POSITION][0], vid, s[tc.VAR_POSITION][1], s[tc.VAR_LENGTH], s[tc.VAR_SPEED])
-                          for vid, s in state.items())
-            main_x = [o[0] for o in main]
-            for i, vid in enumerate(members):
-                if vid not in state:
-                    continue
-                st, _ = drive_controlled(traci, tc, vid, pipes[vid], radars[vid], state, main, main_x, 1000.0 + t,
-                                         V_GR_MPH, dm, cost)
-                trace[i].append((t, state[vid][tc.VAR_POSITION][0], state[vid][tc.VAR_SPEED], st.v_des_mps, int(st.mode)))
+            names, speeds, states, _, _ = fleet.step(1000.0 + t, state, limits, True, False)
+            for vid, v, st in zip(names, speeds, states):
+                traci.vehicle.setSpeed(vid, v)
+                s = state[vid]
+                trace[index[vid]].append((t, s[tc.VAR_POSITION][0], s[tc.VAR_SPEED], st.v_des_mps, int(st.mode)))
     finally:
         traci.close()
+    for tr in trace.values():
+        tr.sort()
     return trace, v_gr, collisions
