@@ -89,6 +89,9 @@ if(CATKIN_ENABLE_TESTING)
     MW_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
     GPS2VSL_DATA_DIR="${MW_SIM_CORRIDOR_DATA}")
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
+  # The fleet (radar model + pipelines per step) against hand calculations.
+  catkin_add_gtest(${PROJECT_NAME}_fleet_test test/main.cpp test/test_fleet.cpp)
+  target_link_libraries(${PROJECT_NAME}_fleet_test ${PROJECT_NAME}_fleet)
 
   # libFuzzer over the CSV readers (RDS field, leader, VSL schedule), in the sanitizer build
   # (clang, MW_SANITIZE) as the other packages' fuzzers; bounded run in ctest.

@@ -63,9 +63,11 @@ std::vector<Fleet::Command> Fleet::step(double stamp_s, const std::vector<FleetT
     if (k.lane == 0) {
       k.lane = k.from_lane = lane;
     } else if (lane != k.lane) {
+      // changed since the last step: the blend starts there, so both radar cycles of this
+      // step (stamp - radar period, stamp) see it under way
       k.from_lane = k.lane;
       k.lane = lane;
-      k.lane_change_t_s = stamp_s;
+      k.lane_change_t_s = stamp_s - config_.step_s;
     }
     if (t.radar_visible) order_.push_back(i);
   }

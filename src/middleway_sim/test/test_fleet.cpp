@@ -1,0 +1,148 @@
+// The fleet (core/fleet.h) against hand calculations from the radar model's documented rules
+// (RadarParams: 150 m range, |lateral| <= 6 m with 3.66 m lanes, i.e. the ego's and the
+// adjacent lanes; lateral blend over 2 s after a lane change) and the run's metric rules.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <vector>
+
+#include "middleway_sim/core/fleet.h"
+
+using namespace middleway_sim;
+
+namespace {
+// SUMO's lanes as middleway_sumo's network has them: 3.2 m wide, the leftmost centred at y = -1.6.
+constexpr double kW = 3.2;
+double laneY(int lane) { return -1.6 - (lane - 1) * kW; }
+
+FleetTrafficVehicle veh(int id, double x, int lane, double v, bool visible = true) {
+  FleetTrafficVehicle t;
+  t.id = id;
+  t.x_m = x;
+  t.y_m = laneY(lane);
+  t.speed_mps = v;
+  t.radar_visible = visible;
+  return t;
+}
+
+struct EgoRun {
+  Fleet fleet{FleetConfig{}};
+  int ego = -1;
+  std::vector<Fleet::Command> last;
+  EgoRun() {
+    ego = fleet.addVehicle(4.6, true, 11);
+    fleet.setGantries({50.0});
+  }
+  // steps with the ego at 25 m/s in lane 2 and `other` (id 1) placed by f(step)
+  std::uint32_t observations(int steps, const std::function<FleetTrafficVehicle(int)>& other, double t0 = 0.0) {
+    std::uint32_t n = 0;
+    for (int k = 0; k < steps; ++k) {
+      std::vector<FleetTrafficVehicle> traffic{veh(ego, 100.0, 2, 25.0), other(k)};
+      FleetControlledInput c;
+      c.traffic_index = 0;
+      last = fleet.step(t0 + 0.1 * k, traffic, {c}, {24.0}, true);
+      n = last.at(0).state->num_observations;
+    }
+    return n;
+  }
+};
+}  // namespace
+
+TEST(Fleet, LaneFromTheSimulatorsLateralPosition) {
+  Fleet f{FleetConfig{}};
+  EXPECT_EQ(f.laneOf(-1.6), 1);
+  EXPECT_EQ(f.laneOf(-4.8), 2);
+  EXPECT_EQ(f.laneOf(-11.2), 4);
+  EXPECT_EQ(f.laneOf(-12.8), 5);  // an acceleration lane right of lane 4
+}
+
+TEST(Fleet, RadarSeesOwnAndAdjacentLanesWithinRangeOnly) {
+  // a faster vehicle 1 lane to the left, 45 m ahead: seen in both cycles of every step after
+  // the first (the first radar cycles have no ego speed yet): 2 x 19 = 38 detections, less the
+  // 2 % dropouts that openpilot's score hold does not cover (none expected beyond a few)
+  {
+    EgoRun r;
+    r.fleet.addVehicle(4.8, false, 0);
+    const auto n = r.observations(20, [](int) { return veh(1, 150.0, 1, 30.0); });
+    EXPECT_GE(n, 34u);
+    EXPECT_LE(n, 38u);
+  }
+  // two lanes to the right: lateral 2 x 3.66 = 7.32 m > 6 m, never seen
+  {
+    EgoRun r;
+    r.fleet.addVehicle(4.8, false, 0);
+    EXPECT_EQ(r.observations(20, [](int) { return veh(1, 150.0, 4, 30.0); }), 0u);
+  }
+  // beyond range: rear bumper 151 m ahead
+  {
+    EgoRun r;
+    r.fleet.addVehicle(4.8, false, 0);
+    EXPECT_EQ(r.observations(20, [](int) { return veh(1, 100.0 + 151.0 + 4.8, 2, 30.0); }), 0u);
+  }
+  // on a ramp (not radar-visible), even in the ego's lane
+  {
+    EgoRun r;
+    r.fleet.addVehicle(4.8, false, 0);
+    EXPECT_EQ(r.observations(20, [](int) { return veh(1, 150.0, 2, 30.0, false); }), 0u);
+  }
+}
+
+TEST(Fleet, LateralBlendAfterALaneChange) {
+  // lane 4 -> lane 3, seen at the step t = 0.1 s (the change happened after t = 0, where the
+  // blend starts): the model blends the lateral offset from 7.32 m to 3.66 m over 2 s, so it
+  // stays above 6 m until (7.32 - 6) / 3.66 x 2 s = 0.72 s: in the steps up to t = 0.6 s
+  // (lateral 7.32 - 0.3 x 3.66 = 6.22 m) the vehicle is not seen
+  EgoRun r;
+  r.fleet.addVehicle(4.8, false, 0);
+  const auto n = r.observations(7, [](int k) { return veh(1, 150.0, k == 0 ? 4 : 3, 30.0); });
+  EXPECT_EQ(n, 0u);
+  // from t = 0.8 s on (lateral < 6 m) it is
+  const auto later = r.observations(15, [](int) { return veh(1, 150.0, 3, 30.0); }, 0.7);
+  EXPECT_GT(later, 0u);
+}
+
+TEST(Fleet, CommandIsTheNextStepsSpeed) {
+  EgoRun r;
+  r.fleet.addVehicle(4.8, false, 0);
+  r.observations(3, [](int) { return veh(1, 150.0, 1, 30.0); });
+  const auto& c = r.last.at(0);
+  ASSERT_TRUE(c.state);
+  const double u = c.state->command_published ? c.state->u_mps2 : 0.0;
+  EXPECT_DOUBLE_EQ(c.speed_mps, std::max(0.0, 25.0 + u * 0.1));
+}
+
+TEST(Fleet, MetricsOfTheControlledVehicles) {
+  // ego at 25 m/s past the gantry posting 24 m/s: above the limit (+0.5 tolerance) by the
+  // paper's rule, not compliant; lead gap 20 m (SUMO's, without the 2.5 m minGap) -> 22.5 m,
+  // headway 22.5 / 25 = 0.9 s; a human follower braking at -3.5 m/s^2 counts, a controlled one not
+  Fleet f{FleetConfig{}};
+  const int ego = f.addVehicle(4.6, true, 3);
+  const int lead = f.addVehicle(4.8, false, 0);
+  const int human = f.addVehicle(4.8, false, 0);
+  const int ctl = f.addVehicle(4.6, true, 4);
+  f.setGantries({50.0});
+  auto t_lead = veh(lead, 100.0 + 20.0 + 2.5 + 4.8, 2, 24.0);
+  auto t_human = veh(human, 60.0, 2, 25.0);
+  t_human.accel_mps2 = -3.5;
+  auto t_ctl = veh(ctl, 60.0, 3, 25.0);
+  t_ctl.accel_mps2 = -3.5;
+  std::vector<FleetTrafficVehicle> traffic{veh(ego, 100.0, 2, 25.0), t_lead, t_human, t_ctl};
+  FleetControlledInput c;
+  c.traffic_index = 0;
+  c.leader_valid = true;
+  c.leader_index = 1;
+  c.leader_gap_m = 20.0;
+  c.follower_index = 2;
+  f.step(0.0, traffic, {c}, {24.0});
+  c.follower_index = 3;
+  f.step(0.1, traffic, {c}, {24.0});
+  const FleetMetrics& m = f.metrics();
+  EXPECT_EQ(m.ctrl_steps, 2u);
+  EXPECT_EQ(m.paper_above, 2u);
+  EXPECT_EQ(m.paper_at + m.paper_below + m.ctrl_compliant, 0u);
+  EXPECT_DOUBLE_EQ(m.min_gap_m, 22.5);
+  EXPECT_DOUBLE_EQ(m.min_headway_s, 0.9);
+  EXPECT_EQ(m.hard_brakes_behind, 1u);
+}
