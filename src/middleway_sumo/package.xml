@@ -13,5 +13,6 @@
   <exec_depend>gps2vsl</exec_depend>
   <exec_depend>vsl_viz</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
 </package>

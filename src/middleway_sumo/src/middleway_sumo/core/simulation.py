@@ -31,6 +31,10 @@ MIN_GAP_M = 2.5                # the controlled vType's minGap (network.CONTROLL
 HEADWAY_MIN_SPEED_MPS = 1.0    # time headway only counted above this speed
 FOLLOWER_RANGE_M = 60.0        # "directly behind": SUMO's follower within this distance
 LF_SAMPLE_EVERY = 50           # steps between two timings of the leader/follower searches
+# The cost timers: this process's CPU time, so the costs (and their ratio) do not count the
+# time other processes on a shared machine hold the core.
+CLOCK = time.process_time
+PROGRESS_EVERY = 600           # steps between two progress calls (one simulated minute)
 
 
 @dataclass
@@ -132,7 +136,9 @@ def subscribe_departed(traci, tc, fleet, vid, controlled, radar_seed):
     fleet.add(vid, traci.vehicle.getLength(vid), controlled, radar_seed)
 
 
-def run(cfg: RunConfig, trace=None):
+def run(cfg: RunConfig, trace=None, progress=None):
+    """progress(t_sim_s, cost, vehicles): called once per simulated minute (the benchmark's
+    running figures); trace(vid, t_sim_s, x, v, state) per controlled vehicle-step."""
     setup()
     import libsumo as traci
     import numpy as np
@@ -175,9 +181,9 @@ def run(cfg: RunConfig, trace=None):
         while traci.simulation.getMinExpectedNumber() > 0 or step * STEP_S < dur:
             if step * STEP_S >= dur:
                 break
-            w0 = time.perf_counter()
+            w0 = CLOCK()
             traci.simulationStep()
-            w1 = time.perf_counter()
+            w1 = CLOCK()
             cost["sumo_s"] += w1 - w0
             cost["steps"] += 1
             step += 1
@@ -200,20 +206,22 @@ def run(cfg: RunConfig, trace=None):
             m.teleports += traci.simulation.getStartingTeleportNumber()
             m.arrived_end += sum(1 for vid in arrived if ("_" + end_edge + "_") in vid)
             sample = step % sample_every == 0
+            if progress is not None and step % PROGRESS_EVERY == 0:
+                progress(t_sim, cost, len(depart_t))
             if not controlled and not sample:
                 continue
             # every vehicle's subscription (the controlled vehicles' radar needs it each step)
-            f0 = time.perf_counter()
+            f0 = CLOCK()
             state = traci.vehicle.getAllSubscriptionResults()
             lim = limits.at(stamp)
-            f1 = time.perf_counter()
+            f1 = CLOCK()
             # controlled vehicles: radar, lead, gantry, pipeline, metrics (C++), then the commands
             names, speeds, states, xs, vs = fleet.step(stamp, state, lim, trace is not None, sample)
-            f2 = time.perf_counter()
+            f2 = CLOCK()
             set_speed = traci.vehicle.setSpeed
             for vid, v in zip(names, speeds):
                 set_speed(vid, v)
-            f3 = time.perf_counter()
+            f3 = CLOCK()
             if controlled:
                 cost["fetch_s"] += f1 - f0
                 cost["ctrl_steps"] += 1
@@ -226,11 +234,11 @@ def run(cfg: RunConfig, trace=None):
                 lead_range_m = lead_max_range_m()
                 # SUMO computes the subscribed leader/follower inside its step: time the same
                 # searches (the getters) now and then, to move their cost to the controlled side
-                l0 = time.perf_counter()
+                l0 = CLOCK()
                 for vid in names:
                     traci.vehicle.getLeader(vid, lead_range_m)
                     traci.vehicle.getFollower(vid, FOLLOWER_RANGE_M)
-                cost["lf_s"] += time.perf_counter() - l0
+                cost["lf_s"] += CLOCK() - l0
                 cost["lf_samples"] += 1
                 cost["lf_sampled_vehicle_steps"] += len(names)
             if trace is not None:
@@ -239,7 +247,7 @@ def run(cfg: RunConfig, trace=None):
                     trace(vid, t_sim, s[tc.VAR_POSITION][0], s[tc.VAR_SPEED], st)
             if sample:
                 # all vehicles on the main line, sampled (vectorised)
-                s0 = time.perf_counter()
+                s0 = CLOCK()
                 _sample(m, xs, vs, g_xs, lim, seg_m)
                 if cfg.record_stations:
                     bin_i = int(t_sim // 30.0)
@@ -250,7 +258,7 @@ def run(cfg: RunConfig, trace=None):
                             a = station_acc.setdefault((mm, bin_i), [0.0, 0])
                             a[0] += float(vs[near].sum())
                             a[1] += n
-                cost["metrics_s"] += time.perf_counter() - s0
+                cost["metrics_s"] += CLOCK() - s0
         m.ctrl = fleet.metrics
     finally:
         traci.close()
