@@ -51,6 +51,9 @@ class RunConfig:
     mm_hi: float = C.MM_START
     mm_lo: float = C.MM_END
     record_stations: bool = False
+    # benchmark only: after the run, this many steps (in blocks, alternately with and without
+    # the vehicles' subscriptions) time SUMO's step alone and the subscriptions' share of it
+    reference_steps: int = 0
 
 
 def load_schedule(path):
@@ -158,7 +161,8 @@ def run(cfg: RunConfig, trace=None, progress=None):
     g_xs = np.array([gx for gx, _ in g_x])
     limits = PostedLimits(sched, [g for _, g in g_x])
     traci.start([sumo_binary("sumo"), "-n", net.net_file, "-r", net.routes_file, "-a", net.add_file,
-                 "--step-length", str(STEP_S), "--seed", str(cfg.seed), "--begin", "0", "--end", str(dur),
+                 "--step-length", str(STEP_S), "--seed", str(cfg.seed), "--begin", "0",
+                 "--end", str(dur + cfg.reference_steps * STEP_S),
                  "--collision.action", "remove", "--collision.check-junctions", "true",
                  "--collision.mingap-factor", "0", "--no-step-log", "true", "--no-warnings", "true",
                  "--time-to-teleport", "300", "--default.speeddev", "0"])
@@ -171,7 +175,7 @@ def run(cfg: RunConfig, trace=None, progress=None):
     st_sorted = sorted((net.x(mm), mm) for mm in net.stations)
     station_acc = {}    # (mm, bin) -> [sum, n]
     cost = {"sumo_s": 0.0, "fetch_s": 0.0, "fleet_s": 0.0, "command_s": 0.0, "metrics_s": 0.0,
-            "ctrl_vehicle_steps": 0, "steps": 0, "ctrl_steps": 0,
+            "ctrl_vehicle_steps": 0, "steps": 0, "ctrl_steps": 0, "fetched_vehicle_steps": 0,
             "lf_s": 0.0, "lf_samples": 0, "lf_sampled_vehicle_steps": 0}
     sample_every = int(round(SAMPLE_PERIOD_S / STEP_S))
     step = 0
@@ -224,6 +228,7 @@ def run(cfg: RunConfig, trace=None, progress=None):
             f3 = CLOCK()
             if controlled:
                 cost["fetch_s"] += f1 - f0
+                cost["fetched_vehicle_steps"] += len(state)
                 cost["ctrl_steps"] += 1
                 cost["ctrl_vehicle_steps"] += len(names)
             else:
@@ -260,6 +265,8 @@ def run(cfg: RunConfig, trace=None, progress=None):
                             a[1] += n
                 cost["metrics_s"] += CLOCK() - s0
         m.ctrl = fleet.metrics
+        if cfg.reference_steps > 0:
+            cost["reference"] = _reference(traci, tc, controlled, cfg.reference_steps)
     finally:
         traci.close()
     row = _row(cfg, rds, m, dur, x_end)
@@ -268,6 +275,39 @@ def run(cfg: RunConfig, trace=None, progress=None):
         row["_stations"] = {k: a[0] / a[1] for k, a in station_acc.items()}
         row["_t0"] = t0
     return row
+
+
+def _reference(traci, tc, controlled, steps, block=50):
+    """After the measured run (its metrics are complete): SUMO's step with and without the
+    vehicles' variable subscriptions, in alternating blocks of `block` steps, so the share of
+    SUMO's step that is the subscriptions' bookkeeping (needed for the controlled vehicles'
+    radar) is measured in the same run. The controlled vehicles drive as SUMO's drivers here."""
+    for vid in controlled:
+        traci.vehicle.setSpeed(vid, -1)
+        traci.vehicle.setSpeedMode(vid, 31)
+    vars_all = [getattr(tc, v) for v in VARS_ALL]
+    out = {"with_s": 0.0, "with_steps": 0, "with_vehicle_steps": 0, "without_s": 0.0, "without_steps": 0,
+           "without_vehicle_steps": 0}
+    subscribed = True
+    done = 0
+    while done < steps and traci.simulation.getMinExpectedNumber() > 0:
+        ids = traci.vehicle.getIDList()
+        for vid in ids:
+            if subscribed:
+                traci.vehicle.subscribe(vid, vars_all)
+            else:
+                traci.vehicle.unsubscribe(vid)
+        key = "with" if subscribed else "without"
+        for _ in range(min(block, steps - done)):
+            n = traci.vehicle.getIDCount()
+            c0 = CLOCK()
+            traci.simulationStep()
+            out[key + "_s"] += CLOCK() - c0
+            out[key + "_steps"] += 1
+            out[key + "_vehicle_steps"] += n
+            done += 1
+        subscribed = not subscribed
+    return out
 
 
 def _sample(m, xs, vs, g_xs, lim_mps, seg_m):
