@@ -21,6 +21,7 @@
 #include "middleway_controller/core/speed_controller.h"
 #include "middleway_controller/ros/conversions.h"
 #include "params_ros.h"
+#include "reconfigure_gate.h"
 
 namespace middleway_controller {
 
@@ -72,16 +73,8 @@ class ControllerNodelet : public nodelet::Nodelet {
   void configure(ControllerConfig& c) {
     std::lock_guard<std::mutex> lock(mutex_);
     SpeedControllerConfig next;
-    std::string why;
-    if (!applyReconfigure(c, controller_.config(), next, why, VisitController{})) {
-      ++reconfigures_refused_;
-      last_refusal_ = why;
-      NODELET_ERROR("reconfigure refused, keeping the previous configuration: %s", why.c_str());
-      if (last_accepted_) c = *last_accepted_;
-      return;
-    }
+    if (!reconfigure_gate_.admit(getName(), c, controller_.config(), next, VisitController{})) return;
     apply(next);
-    last_accepted_ = c;
   }
 
   void onLead(const can_to_ros::LeadVehicle::ConstPtr& msg) {
@@ -229,8 +222,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     stat.add("cycles_without_command", cycles_without_command_);
     stat.add("watchdog_reports", watchdog_reports_);
     stat.add("rejected_nonfinite", rejected_nonfinite_);
-    stat.add("reconfigures_refused", reconfigures_refused_);
-    if (!last_refusal_.empty()) stat.add("last_reconfigure_refused", last_refusal_);
+    reconfigure_gate_.diagnose(stat);
   }
 
   std::mutex mutex_;
@@ -240,13 +232,12 @@ class ControllerNodelet : public nodelet::Nodelet {
   InputFreshness ego_fresh_;
   std::optional<LeadMeasurement> lead_;
   SpeedSetpoint::ConstPtr last_setpoint_;
-  std::optional<ControllerConfig> last_accepted_;
+  ReconfigureGate<ControllerConfig> reconfigure_gate_;
   uint8_t last_mode_ = MiddlewayState::MODE_DISENGAGED;
   double last_u_ = 0.0;
   bool last_fcw_ = false, last_hold_back_ = false;
-  std::string last_fcw_reason_, last_hold_back_reason_, last_refusal_;
+  std::string last_fcw_reason_, last_hold_back_reason_;
   uint64_t rejected_nonfinite_ = 0, commands_ = 0, cycles_without_command_ = 0, watchdog_reports_ = 0;
-  uint64_t reconfigures_refused_ = 0;
   ros::Publisher pub_cmd_, pub_state_;
   ros::Subscriber sub_setpoint_, sub_lead_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -19,6 +19,7 @@
 #include "middleway_controller/core/prevailing_speed_estimator.h"
 #include "middleway_controller/ros/conversions.h"
 #include "params_ros.h"
+#include "reconfigure_gate.h"
 
 namespace middleway_controller {
 
@@ -56,16 +57,8 @@ class EstimatorNodelet : public nodelet::Nodelet {
   void configure(EstimatorConfig& c) {
     std::lock_guard<std::mutex> lock(mutex_);
     PrevailingSpeedConfig next;
-    std::string why;
-    if (!applyReconfigure(c, estimator_.config(), next, why, VisitEstimator{})) {
-      ++reconfigures_refused_;
-      last_refusal_ = why;
-      NODELET_ERROR("reconfigure refused, keeping the previous configuration: %s", why.c_str());
-      if (last_accepted_) c = *last_accepted_;
-      return;
-    }
+    if (!reconfigure_gate_.admit(getName(), c, estimator_.config(), next, VisitEstimator{})) return;
     estimator_.setConfig(next);
-    last_accepted_ = c;
   }
 
   void onVehicleState(const can_to_ros::VehicleState::ConstPtr& msg) {
@@ -122,8 +115,7 @@ class EstimatorNodelet : public nodelet::Nodelet {
     stat.add("radar_cycles", cycles_);
     stat.add("cycles_without_fresh_ego_speed", cycles_without_ego_);
     stat.add("rejected_nonfinite", rejected);
-    stat.add("reconfigures_refused", reconfigures_refused_);
-    if (!last_refusal_.empty()) stat.add("last_reconfigure_refused", last_refusal_);
+    reconfigure_gate_.diagnose(stat);
   }
 
   std::mutex mutex_;
@@ -131,9 +123,7 @@ class EstimatorNodelet : public nodelet::Nodelet {
   std::unique_ptr<dynamic_reconfigure::Server<EstimatorConfig>> reconfigure_;
   PrevailingSpeedEstimator estimator_;
   PrevailingSpeedEstimate last_{};
-  std::optional<EstimatorConfig> last_accepted_;
-  uint64_t reconfigures_refused_ = 0;
-  std::string last_refusal_;
+  ReconfigureGate<EstimatorConfig> reconfigure_gate_;
   EgoSpeedHistory ego_history_;
   uint64_t rejected_nonfinite_ = 0, cycles_ = 0, cycles_without_ego_ = 0;
   ros::Publisher pub_;

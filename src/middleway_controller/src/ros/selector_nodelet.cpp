@@ -2,7 +2,6 @@
 // middleway/speed_setpoint, one per ego-speed message (the controller's cycle).
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <string>
 
 #include <can_to_ros/CruiseState.h>
@@ -24,6 +23,7 @@
 #include "middleway_controller/core/speed_selector.h"
 #include "middleway_controller/ros/conversions.h"
 #include "params_ros.h"
+#include "reconfigure_gate.h"
 
 namespace middleway_controller {
 
@@ -77,16 +77,8 @@ class SelectorNodelet : public nodelet::Nodelet {
   void configure(SelectorConfig& c) {
     std::lock_guard<std::mutex> lock(mutex_);
     SpeedSelectorConfig next;
-    std::string why;
-    if (!applyReconfigure(c, selector_.config(), next, why, VisitSelector{})) {
-      ++reconfigures_refused_;
-      last_refusal_ = why;
-      NODELET_ERROR("reconfigure refused, keeping the previous configuration: %s", why.c_str());
-      if (last_accepted_) c = *last_accepted_;
-      return;
-    }
+    if (!reconfigure_gate_.admit(getName(), c, selector_.config(), next, VisitSelector{})) return;
     apply(next);
-    last_accepted_ = c;
   }
 
   void onCruise(const can_to_ros::CruiseState::ConstPtr& msg) {
@@ -188,8 +180,7 @@ class SelectorNodelet : public nodelet::Nodelet {
     stat.add("stale_radar", static_cast<bool>(last_->stale_radar));
     stat.add("stale_vsl", static_cast<bool>(last_->stale_vsl));
     stat.add("rejected_nonfinite", rejected_nonfinite_);
-    stat.add("reconfigures_refused", reconfigures_refused_);
-    if (!last_refusal_.empty()) stat.add("last_reconfigure_refused", last_refusal_);
+    reconfigure_gate_.diagnose(stat);
   }
 
   std::mutex mutex_;
@@ -201,9 +192,8 @@ class SelectorNodelet : public nodelet::Nodelet {
   gps2vsl::VslState::ConstPtr vsl_;
   PrevailingSpeed::ConstPtr pr_;
   SpeedSetpoint::ConstPtr last_;
-  std::optional<SelectorConfig> last_accepted_;
-  uint64_t rejected_nonfinite_ = 0, reconfigures_refused_ = 0;
-  std::string last_refusal_;
+  ReconfigureGate<SelectorConfig> reconfigure_gate_;
+  uint64_t rejected_nonfinite_ = 0;
   ros::Publisher pub_;
   ros::Subscriber sub_state_, sub_cruise_, sub_vsl_, sub_pr_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
