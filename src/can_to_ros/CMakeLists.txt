@@ -101,6 +101,7 @@ add_library(can_to_ros_core
   src/core/queue_source.cpp
   src/core/receiver_config.cpp
   src/core/replay_pacer.cpp
+  src/core/rx_activity.cpp
   src/core/socketcan.cpp
   src/core/socketcan_source.cpp
   src/core/vehicle_state_assembler.cpp)
@@ -166,6 +167,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(can_to_ros_assembler_test test/vehicle_state_assembler_test.cpp)
   target_link_libraries(can_to_ros_assembler_test can_to_ros_core gtest_main)
   target_compile_definitions(can_to_ros_assembler_test PRIVATE CAN_TO_ROS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  catkin_add_gtest(can_to_ros_rx_activity_test test/rx_activity_test.cpp)
+  target_link_libraries(can_to_ros_rx_activity_test can_to_ros_core gtest_main)
   catkin_add_gtest(accel_command_gate_test test/accel_command_gate_test.cpp)
   target_link_libraries(accel_command_gate_test can_to_ros_core)
   # Skips on a kernel without AF_CAN; the qemu test runs it for real (MW_REQUIRE_SOCKETCAN=1).
@@ -319,6 +322,13 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/param_refusal_test.py
             --receiver $<TARGET_FILE:can_receiver_node> --sender $<TARGET_FILE:accel_command_sender_node>)
   set_tests_properties(can_to_ros_param_refusal_test PROPERTIES TIMEOUT 400)
+
+  # The receiver's diagnostics on ROS time: a log replayed at 10x on its own /clock reports every
+  # simulated second, with the log's rate, counters and a silence as a timeout.
+  add_test(NAME can_to_ros_receiver_simtime_diag_test
+    COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/receiver_simtime_diag_test.py
+            --receiver $<TARGET_FILE:can_receiver_node>)
+  set_tests_properties(can_to_ros_receiver_simtime_diag_test PROPERTIES TIMEOUT 120)
 
   # Launch files restate no default differently from the core config structs.
   add_test(NAME can_to_ros_launch_defaults_test

@@ -47,6 +47,7 @@ RECEIVER = {
     "rate": (-1.0, 1e4),                  # [0, 1000]
     "clock_period_s": (-0.005, 2.0),      # (0, 1]
     "start_delay_s": (-1.0, 100.0),       # [0, 60]
+    "rx_timeout_s": (-1.0, 61.0),         # (0, 60]
     "powertrain_bus": (-2, 16),           # whole number [-1, 15]
     "radar_bus": (-2, 16),                # whole number [-1, 15]
 }

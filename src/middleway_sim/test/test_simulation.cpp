@@ -148,6 +148,40 @@ TEST(Simulation, RadarDropoutSilencesTracksAndTheLead) {
   EXPECT_GE(out_of, 38 + 8);
 }
 
+TEST(Simulation, BusErrorsAddUndecodableSpeedFramesOnlyInTheirWindow) {
+  namespace dbc = can_to_ros::dbc;
+  SimConfig c = quiet();
+  c.events = parse_events("bus_errors@1-2");
+  Simulation sim(c, nullptr, nullptr, nullptr, {}, {});
+  int bad_checksum = 0, bad_length = 0, outside = 0, good_speed_in_window = 0;
+  while (sim.t_s() < 3.0) {
+    const StepOutput out = sim.step();
+    for (const auto& f : out.bus_error_frames) {
+      if (!(f.stamp_s >= 1.0 && f.stamp_s < 2.0)) ++outside;
+      EXPECT_EQ(f.id, 0xB4u);
+      EXPECT_EQ(f.bus, 0);
+      dbc::Speed s;
+      const auto st = dbc::Speed::decode(f.data.data(), f.dlc, &s);
+      if (st == can_to_ros::codec::DecodeStatus::kBadChecksum) ++bad_checksum;
+      else if (st == can_to_ros::codec::DecodeStatus::kBadLength) ++bad_length;
+      else ADD_FAILURE() << "a bus-error frame decoded: status " << static_cast<int>(st);
+    }
+    for (const auto& f : out.frames) {  // the real SPEED frames go on, intact
+      dbc::Speed s;
+      if (f.id == 0xB4 && f.stamp_s >= 1.0 && f.stamp_s < 2.0 &&
+          dbc::Speed::decode(f.data.data(), f.dlc, &s) == can_to_ros::codec::DecodeStatus::kOk)
+        ++good_speed_in_window;
+    }
+  }
+  EXPECT_EQ(outside, 0);
+  // SPEED is 50 Hz: one second of the event is 50 corrupted copies, half of each kind
+  EXPECT_EQ(bad_checksum + bad_length, 50);
+  EXPECT_EQ(bad_checksum, 25);
+  EXPECT_EQ(bad_length, 25);
+  EXPECT_EQ(good_speed_in_window, 50);
+  EXPECT_EQ(sim.bus_error_frames(), 50u);
+}
+
 TEST(Simulation, PostedLimitIsTheScheduleAtTheGantryTheEgoIsUnder) {
   SimConfig c = quiet(61.0);
   const std::vector<Gantry> g = {{7, 60.9}, {8, 60.4}};
@@ -169,6 +203,7 @@ TEST(Simulation, ScriptsAndEventsRejectNonsense) {
   EXPECT_THROW(parse_events("gps_loss@5"), std::invalid_argument);
   EXPECT_THROW(parse_events("gps_loss@5-3"), std::invalid_argument);
   EXPECT_THROW(parse_events("meteor@1-2"), std::invalid_argument);
+  EXPECT_THROW(parse_events("bus_errors@5"), std::invalid_argument);
   const auto e = parse_events("cut_in@12:20,feed_outage@30-60");
   ASSERT_EQ(e.size(), 2u);
   EXPECT_EQ(e[0].value, 20.0);

@@ -7,6 +7,7 @@ middleway::ParamCheck ReceiverConfig::validate() const {
   c.range("rate", rate, 0.0, 1000.0);
   c.above("clock_period_s", clock_period_s, 0.0, 1.0);
   c.range("start_delay_s", start_delay_s, 0.0, 60.0);
+  c.above("rx_timeout_s", rx_timeout_s, 0.0, 60.0);
   c.integer("powertrain_bus", assembler.powertrain_bus, -1, 15);
   c.integer("radar_bus", assembler.radar_bus, -1, 15);
   const std::string& s = source.source;

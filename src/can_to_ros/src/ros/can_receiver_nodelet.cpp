@@ -1,11 +1,16 @@
 // CanReceiverNodelet: frames from a log, the simulator's topic (or SocketCAN) -> typed topics.
 // Parameters (defaults and ranges: ReceiverConfig, core/receiver_config.h; a bad value refuses
 // the start): ~source candump|csv|topic|socketcan, ~file, ~rate, ~publish_clock,
-// ~clock_period_s, ~start_delay_s, ~frame_topic, ~interface, ~socketcan_id_filter,
+// ~clock_period_s, ~start_delay_s, ~rx_timeout_s, ~frame_topic, ~interface, ~socketcan_id_filter,
 // ~powertrain_bus, ~radar_bus, ~frame_id, ~radar_frame_id, ~legacy_topics.
 // Publishes car/state, car/cruise, car/lead, car/radar/tracks, car/can/rx (+ /diagnostics);
 // the per-frame path is receiveFrame() (ros/receive_path.h), which socketcan_bench measures.
+// Diagnostics run on ROS time (sim time in the simulator and in a replay on /clock), every
+// ~diagnostic_period (diagnostic_updater's, 1 s), so the counters, the frame rate and the
+// silence timeout read the same at any replay or simulation speed.
+#include <algorithm>
 #include <atomic>
+#include <limits>
 #include <chrono>
 #include <memory>
 #include <mutex>
@@ -30,6 +35,7 @@
 #endif
 #include "can_to_ros/core/receiver_config.h"
 #include "can_to_ros/core/replay_pacer.h"
+#include "can_to_ros/core/rx_activity.h"
 #include "can_to_ros/ros/receive_path.h"
 #include "can_to_ros/ros/ros_conversions.h"
 
@@ -58,14 +64,17 @@ class CanReceiverNodelet : public nodelet::Nodelet {
     reader.get("publish_clock", cfg_.publish_clock);
     reader.get("clock_period_s", cfg_.clock_period_s);
     reader.get("start_delay_s", cfg_.start_delay_s);
+    reader.get("rx_timeout_s", cfg_.rx_timeout_s);
     reader.get("frame_id", cfg_.ids.frame_id);
     reader.get("radar_frame_id", cfg_.ids.radar_frame_id);
     reader.get("legacy_topics", cfg_.legacy_topics);
     reader.get("powertrain_bus", cfg_.assembler.powertrain_bus);
     reader.get("radar_bus", cfg_.assembler.radar_bus);
+    reader.declare("diagnostic_period");  // diagnostic_updater's
     reader.warnUnknown();
     if (!middleway::acceptOrFailStart(getName(), reader, cfg_.validate())) return;
     assembler_ = VehicleStateAssembler(cfg_.assembler);
+    activity_ = std::make_unique<RxActivity>(cfg_.rx_timeout_s);
     is_log_ = cfg_.source.source == "candump" || cfg_.source.source == "csv";
     std::string error;
     source_ = makeFrameSource(cfg_.source, &error);
@@ -97,7 +106,10 @@ class CanReceiverNodelet : public nodelet::Nodelet {
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
     updater_->setHardwareID(source_->describe());
     updater_->add("CAN receive", this, &CanReceiverNodelet::diagnose);
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+    // ROS time, not wall time: at 20x real time a 1 s wall timer is 20 simulated seconds.
+    // force_update, not update(): update() skips a tick that comes a little early, which
+    // doubles the period now and then.
+    diag_timer_ = nh.createTimer(ros::Duration(updater_->getPeriod()), [this](const ros::TimerEvent&) {
       std::lock_guard<std::mutex> lock(mutex_);
       updater_->force_update();
     });
@@ -120,15 +132,23 @@ class CanReceiverNodelet : public nodelet::Nodelet {
         ended_ = true;
         NODELET_INFO("can_to_ros: %s %s after %llu frames", source_->describe().c_str(),
                      st == ReadStatus::kEnd ? "ended" : "failed", (unsigned long long)assembler_.counters().frames);
+        updater_->force_update();  // on sim time the clock stops with the log: say so now
         break;
       }
       if (is_log_) {
-        const double now_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-        double delay_s = pacer.delayFor(f.stamp_s, now_s);
-        while (delay_s > 0 && running_ && ros::ok()) {  // in slices, so shutdown is never held up by a gap
-          const double slice_s = delay_s < 0.1 ? delay_s : 0.1;
-          std::this_thread::sleep_for(std::chrono::duration<double>(slice_s));
-          delay_s -= slice_s;
+        const auto wall_s = [&wall0] {
+          return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+        };
+        const double now_s = wall_s();
+        const double due_s = now_s + pacer.delayFor(f.stamp_s, now_s);
+        // In slices, so shutdown is never held up by a gap; /clock runs on through a gap in the
+        // log (as rosbag play's), so timers on sim time and the silence timeout see it. The
+        // clock follows the wall time actually slept (sleeps overshoot), so the replay does not
+        // fall behind and then burst through the log after a gap.
+        const double slice_s = std::clamp(cfg_.clock_period_s / pacer.rate(), 0.001, 0.1);
+        for (double left_s = due_s - now_s; left_s > 0 && running_ && ros::ok(); left_s = due_s - wall_s()) {
+          std::this_thread::sleep_for(std::chrono::duration<double>(std::min(left_s, slice_s)));
+          advanceClock(f.stamp_s - std::max(0.0, due_s - wall_s()) * pacer.rate(), false);
         }
         if (!running_) break;
       }
@@ -136,17 +156,24 @@ class CanReceiverNodelet : public nodelet::Nodelet {
     }
   }
 
-  void handle(const Frame& f) {
-    // /clock at most every clock_period_s of log time (like rosbag play's --hz), and whenever time
-    // goes backwards
-    if (cfg_.publish_clock &&
-        (f.stamp_s >= last_clock_s_ + cfg_.clock_period_s || f.stamp_s < last_clock_s_)) {
+  // /clock at most every clock_period_s of log time (like rosbag play's --hz), and at a frame
+  // whenever time goes backwards
+  void advanceClock(double log_s, bool at_frame) {
+    if (!cfg_.publish_clock) return;
+    if (log_s >= last_clock_s_ + cfg_.clock_period_s || (at_frame && log_s < last_clock_s_)) {
       rosgraph_msgs::Clock c;
-      c.clock = toRosTime(f.stamp_s);
+      c.clock = toRosTime(log_s);
       pub_clock_.publish(c);
-      last_clock_s_ = f.stamp_s;
+      last_clock_s_ = log_s;
     }
+  }
+
+  void handle(const Frame& f) {
+    advanceClock(f.stamp_s, true);
     receiveFrame(f, assembler_, mutex_, cfg_.ids, out_);
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::Time now = ros::Time::now();
+    activity_->onFrame(now.isZero() ? f.stamp_s : now.toSec());  // zero: on sim time before the first /clock
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
@@ -155,11 +182,19 @@ class CanReceiverNodelet : public nodelet::Nodelet {
     if (auto* log = dynamic_cast<LogFrameSource*>(source_.get())) bad_lines = log->counters().bad_lines;
     const uint64_t dropped = queue_ ? queue_->dropped() : 0;
     const uint64_t bad = c.bad_length + c.bad_checksum + bad_lines;
-    if (bad > 0) stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "%llu bad frames or log lines",
-                               (unsigned long long)bad);
+    const RxActivityReport a = activity_->report(ros::Time::now().toSec());
+    if (a.timed_out && !ended_)  // a silent bus first: the bad-frame warning stays once set
+      stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "%s for %.1f s", a.any_frame ? "no frames" : "no frame yet",
+                    a.silent_s);
+    else if (bad > 0) stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "%llu bad frames or log lines",
+                                    (unsigned long long)bad);
     else if (ended_) stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "log ended");
     else stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "receiving");
     stat.add("source", source_->describe());
+    // NaN until two updates have passed (the rate is measured between updates)
+    stat.add("frame_rate_hz", a.have_rate ? a.rate_hz : std::numeric_limits<double>::quiet_NaN());
+    stat.add("silent_s", a.silent_s);
+    stat.add("rx_timeout_s", cfg_.rx_timeout_s);
     stat.add("frames", c.frames);
     stat.add("decoded", c.decoded);
     stat.add("bad_length", c.bad_length);
@@ -228,6 +263,7 @@ class CanReceiverNodelet : public nodelet::Nodelet {
   std::unique_ptr<FrameSource> source_;
   QueueFrameSource* queue_ = nullptr;
   VehicleStateAssembler assembler_;
+  std::unique_ptr<RxActivity> activity_;  // guarded by mutex_
   std::mutex mutex_;
   std::thread reader_;
   std::atomic<bool> running_{false};
@@ -236,7 +272,7 @@ class CanReceiverNodelet : public nodelet::Nodelet {
   ros::Publisher pub_clock_;
   ros::Subscriber sub_frames_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
-  ros::WallTimer diag_timer_;
+  ros::Timer diag_timer_;
 };
 
 }  // namespace can_to_ros

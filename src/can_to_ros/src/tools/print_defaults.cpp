@@ -23,6 +23,7 @@ int main() {
       {"publish_clock", r.publish_clock},
       {"clock_period_s", r.clock_period_s},
       {"start_delay_s", r.start_delay_s},
+      {"rx_timeout_s", r.rx_timeout_s},
       {"frame_id", r.ids.frame_id},
       {"radar_frame_id", r.ids.radar_frame_id},
       {"legacy_topics", r.legacy_topics},

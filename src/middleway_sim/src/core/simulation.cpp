@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <can_to_ros/dbc/codec.h>
+
 #include "middleway_sim/core/units.h"
 
 namespace middleway_sim {
@@ -78,14 +80,16 @@ std::vector<ScenarioEvent> parse_events(const std::string& text) {
       const auto c = when.find(':');
       e.start_s = e.end_s = to_number(when.substr(0, c), "event '" + item + "'");
       e.value = c == std::string::npos ? 15.0 : to_number(when.substr(c + 1), "event '" + item + "'");
-    } else if (e.name == "gps_loss" || e.name == "radar_dropout" || e.name == "feed_outage") {
+    } else if (e.name == "gps_loss" || e.name == "radar_dropout" || e.name == "feed_outage" ||
+               e.name == "bus_errors") {
       const auto dash = when.find('-');
       if (dash == std::string::npos) throw std::invalid_argument("event '" + item + "': expected START-END");
       e.start_s = to_number(when.substr(0, dash), "event '" + item + "'");
       e.end_s = to_number(when.substr(dash + 1), "event '" + item + "'");
       if (e.end_s <= e.start_s) throw std::invalid_argument("event '" + item + "': END must be after START");
     } else {
-      throw std::invalid_argument("event '" + item + "': unknown (gps_loss, radar_dropout, feed_outage, cut_in)");
+      throw std::invalid_argument("event '" + item +
+                                  "': unknown (gps_loss, radar_dropout, feed_outage, bus_errors, cut_in)");
     }
     out.push_back(e);
   }
@@ -220,6 +224,15 @@ StepOutput Simulation::step() {
     next_radar_t_s_ += 1.0 / CanEmitter::kRadarHz;
   }
   out.frames = emitter_.frames_due(t_s_, can_);
+  if (event_active("bus_errors")) {
+    for (const auto& f : out.frames) {
+      if (f.id != can_to_ros::dbc::Speed::kId || f.is_extended) continue;
+      can_to_ros::Frame bad = f;
+      if (bus_error_frames_++ % 2 == 0) bad.data[bad.dlc - 1] ^= 0x01;  // the checksum byte, off
+      else bad.dlc = 3;                                                  // SPEED is 8 bytes
+      out.bus_error_frames.push_back(bad);
+    }
+  }
 
   const double mm = cfg_.start_mm - ego_.position_m() / kMetersPerMile;
   if (t_s_ >= next_gps_t_s_) {
@@ -276,7 +289,7 @@ StepOutput Simulation::step() {
   }
   tr.field_speed_mps = cfg_.traffic ? field_(mm, field_t, cfg_.ego_lane) : 0.0;
   std::string ev;
-  for (const char* n : {"gps_loss", "radar_dropout", "feed_outage"})
+  for (const char* n : {"gps_loss", "radar_dropout", "feed_outage", "bus_errors"})
     if (event_active(n)) ev += (ev.empty() ? "" : ",") + std::string(n);
   tr.events = ev;
   return out;

@@ -18,7 +18,8 @@
 // answering. The results then do not depend on the machine's speed or load: the residual is
 // gps2vsl's feed fetch, which runs on its own thread over HTTP (README.md, "Determinism").
 //
-// Publishes  /clock, /sim/can/frames (can_to_ros/CanFrame), /gps/fix (nothing during GPS loss),
+// Publishes  /clock, /sim/can/frames (can_to_ros/CanFrame; corrupted SPEED frames too during
+//            bus_errors), /gps/fix (nothing during GPS loss),
 //            /sim/truth (middleway_sim/SimTruth)
 // Subscribes /car/can/tx (ACC_CONTROL), /middleway/state, /middleway/prevailing_speed, /vsl/state
 // Parameters (private): SimNodeConfig (sim_node_config.h); at the end ~summary (JSON) is
@@ -475,6 +476,11 @@ class SimNodelet : public nodelet::Nodelet {
       // 3-4: the radar cycle, then the powertrain and GPS, each trigger answered in turn.
       publishFrames(out.frames, 1);
       publishFrames(out.frames, 0);
+      for (const auto& f : out.bus_error_frames) {  // bus_errors: nothing answers them, nothing to wait for
+        auto m = boost::make_shared<can_to_ros::CanFrame>(can_to_ros::toMsg(f));
+        m->header.stamp = stamp(f.stamp_s);
+        frames_pub_.publish(m);
+      }
       if (out.gps && out.gps->valid) publishFix(*out.gps);
       {
         std::lock_guard<std::mutex> lock(mutex_);

@@ -26,6 +26,7 @@ struct ReceiverConfig {
   bool publish_clock = false;   // /clock from the log's stamps (consumers on use_sim_time)
   double clock_period_s = 0.005;  // log seconds between /clock messages; (0, 1]
   double start_delay_s = 0.0;   // wall seconds before a log replay starts; [0, 60]
+  double rx_timeout_s = 1.0;    // ROS seconds without a frame before diagnostics warn; (0, 60]
   ReceiveFrameIds ids;
   bool legacy_topics = false;   // also the deployment's topic names
   VehicleStateAssembler::Config assembler;  // powertrain_bus, radar_bus: [-1 (any), 15]

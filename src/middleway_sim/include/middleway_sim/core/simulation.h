@@ -40,7 +40,9 @@ struct DriverAction {
 std::vector<DriverAction> parse_driver_script(const std::string& text);
 
 // Scenario events, "name@START-END" (or "cut_in@T[:GAP_M]"), comma separated:
-// gps_loss, radar_dropout, feed_outage (for the node: the VSL feed server's fault), cut_in.
+// gps_loss, radar_dropout, feed_outage (for the node: the VSL feed server's fault), cut_in,
+// bus_errors (a corrupted SPEED frame besides the real ones every SPEED period, alternately
+// with a wrong checksum and a wrong length: StepOutput::bus_error_frames).
 struct ScenarioEvent {
   std::string name;
   double start_s = 0.0;
@@ -94,6 +96,9 @@ struct Truth {
 
 struct StepOutput {
   std::vector<can_to_ros::Frame> frames;
+  // bus_errors: frames no receiver can decode (nothing follows from them; kept apart so the
+  // lockstep never waits for an answer to one).
+  std::vector<can_to_ros::Frame> bus_error_frames;
   std::optional<GpsFix> gps;
   Truth truth;
 };
@@ -117,6 +122,7 @@ class Simulation {
   const LongitudinalDynamics& ego() const { return ego_; }
   uint64_t bad_commands() const { return bad_commands_; }
   uint64_t commands() const { return commands_; }
+  uint64_t bus_error_frames() const { return bus_error_frames_; }  // sent so far
   const CarCanState& can_state() const { return can_; }
 
  private:
@@ -139,7 +145,7 @@ class Simulation {
   double set_speed_mps_ = 0.0;
   double last_command_t_s_ = -1e9;
   double command_mps2_ = 0.0;
-  uint64_t commands_ = 0, bad_commands_ = 0;
+  uint64_t commands_ = 0, bad_commands_ = 0, bus_error_frames_ = 0;
   double next_gps_t_s_ = 0.0;
   double next_radar_t_s_ = 0.0;
   std::vector<bool> cut_in_done_;
