@@ -105,6 +105,9 @@ if(NOT MW_SANITIZE)
   target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${middleway_common_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
   target_compile_options(${PROJECT_NAME}_nodelet PRIVATE -Wall -Wextra)
+  # The standalone node: rosrun middleway_sim sim_node (exit 1 when the nodelet refuses).
+  middleway_add_nodelet_node(sim_node NODELET_TYPE ${PROJECT_NAME}/SimNodelet
+    LIBRARY ${PROJECT_NAME}_nodelet NODE_NAME middleway_sim)
   install(TARGETS ${PROJECT_NAME}_nodelet
           ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
           LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -130,6 +133,12 @@ if(NOT MW_SANITIZE)
     # drive's argument check: generated bad inputs give exit 2, one line, no file touched.
     add_test(NAME ${PROJECT_NAME}_drive_args
              COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_drive_args.py)
+    # Every numeric parameter of the simulator nodelet: NaN, +-Inf, a negative and an
+    # out-of-range value each refuse the start (exit 1, the parameter named).
+    add_test(NAME ${PROJECT_NAME}_param_refusal
+             COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/param_refusal_test.py
+                     --node $<TARGET_FILE:sim_node>)
+    set_tests_properties(${PROJECT_NAME}_param_refusal PROPERTIES TIMEOUT 400)
     # The soak, 10 simulated minutes (the 4-hour run is `rosrun middleway_sim soak --hours 4`):
     # faults every 2 min reflected on /diagnostics within their limits, no crash, RSS flat.
     add_test(NAME ${PROJECT_NAME}_soak_10min

@@ -97,6 +97,12 @@ if(NOT MW_SANITIZE)
     # The package's launch files resolve (packages, node types, args).
     roslaunch_add_file_check(launch)
     add_rostest(test/drive_markers.test)  # plays bags/viz_scene.bag (middleway_common/bags)
+    # Every numeric parameter of the nodelet: NaN, +-Inf, a negative and an out-of-range value
+    # each refuse the start (exit 1, the parameter named).
+    add_test(NAME ${PROJECT_NAME}_param_refusal
+             COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/param_refusal_test.py
+                     --node $<TARGET_FILE:drive_markers_node>)
+    set_tests_properties(${PROJECT_NAME}_param_refusal PROPERTIES TIMEOUT 400)
     # pytest under Debian's python (rosbag exists only for /usr/bin/python3).
     foreach(suite report rds_estimators rds_real_data rds_cli cli_properties palette)
       add_test(NAME ${PROJECT_NAME}_${suite}_pytest

@@ -2,8 +2,9 @@
 """Every numeric parameter of both can_to_ros nodelets refuses a bad value at start.
 
 Starts each nodelet standalone (can_receiver_node, accel_command_sender_node) against a private
-roscore, once per (parameter, bad value): NaN, +Inf, -Inf, a negative value and an out-of-range
-one. Each start must fail: exit status 1 and the parameter named on stderr. The sender runs with
+rosmaster, once per (parameter, bad value): NaN, +Inf, -Inf, a negative value and an out-of-range
+one. Each start must fail: exit status 1 and the parameter named (middleway_common.refusal,
+the harness of every package's refusal test). The sender runs with
 the topic sink, which is observable: a subscriber on its car/can/tx counts every frame any of
 those starts sent, and the count must stay 0. A control start with good parameters first
 checks that the observer does see the sender's frames (so "no frame" means something).
@@ -12,15 +13,11 @@ checks that the observer does see the sender's frames (so "no frame" means somet
                           --sender devel/lib/can_to_ros/accel_command_sender_node
 """
 import argparse
-import concurrent.futures
-import os
-import socket
-import subprocess
 import sys
 import threading
 import time
 
-NAN, INF = float("nan"), float("inf")
+from middleway_common.refusal import bad_values, private_master, Starter
 
 # parameter -> (negative value, out-of-range value); each is outside the documented range
 # (README_vehicle_io.md, AccelSenderConfig / ReceiverConfig::validate). NaN, +Inf and -Inf are
@@ -54,22 +51,14 @@ RECEIVER = {
 # The rest of each configuration is good: only the parameter under test is wrong.
 SENDER_BASE = {"sink": "topic"}
 RECEIVER_BASE = {"source": "topic"}
-NS = "/probe"
 
 
 def cases(table):
     for param, (negative, out_of_range) in table.items():
-        bad = [NAN, INF, -INF, negative, out_of_range]
-        for i, value in enumerate(bad):
+        for i, value in enumerate(bad_values(negative, out_of_range)):
             if isinstance(negative, list) and i < 3:
                 value = [835, value]  # a non-finite entry in the list
             yield param, value
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def main():
@@ -77,32 +66,14 @@ def main():
     ap.add_argument("--receiver", required=True)
     ap.add_argument("--sender", required=True)
     a = ap.parse_args()
-
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOSTNAME="127.0.0.1")
-    env.pop("ROS_IP", None)
-    os.environ.update(env)
-    core = subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
-    try:
+    with private_master() as env:
         return run(a, env)
-    finally:
-        core.terminate()
-        core.wait(timeout=20)
 
 
 def run(a, env):
-    import rosgraph
     import rospy
     from can_to_ros.msg import CanFrame
 
-    master = rosgraph.Master("/param_refusal_test")
-    deadline = time.time() + 30
-    while not master.is_online():
-        if time.time() > deadline:
-            print("roscore did not come up", file=sys.stderr)
-            return 1
-        time.sleep(0.2)
     rospy.init_node("param_refusal_test", disable_signals=True)
     frames = []
     lock = threading.Lock()
@@ -111,17 +82,11 @@ def run(a, env):
         with lock:
             frames.append(msg.id)
 
-    rospy.Subscriber(NS + "/car/can/tx", CanFrame, on_frame, queue_size=1000)
-
-    def start(binary, name, params, timeout_s=30):
-        for k, v in params.items():
-            rospy.set_param(f"{NS}/{name}/{k}", v)
-        p = subprocess.Popen([binary, f"__name:={name}", f"__ns:={NS}"], env=env,
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        return p
+    rospy.Subscriber(Starter.NS + "/car/can/tx", CanFrame, on_frame, queue_size=1000)
+    sender, receiver = Starter(a.sender, env), Starter(a.receiver, env)
 
     # Control: a good sender does send, and the observer sees it.
-    control = start(a.sender, "sender_control", dict(SENDER_BASE))
+    control = sender.start("sender_control", dict(SENDER_BASE))
     deadline = time.time() + 20
     while time.time() < deadline:
         with lock:
@@ -133,42 +98,16 @@ def run(a, env):
     with lock:
         seen = len(frames)
     if seen < 10:
-        print(f"FAIL control: a good sender sent {seen} frames on {NS}/car/can/tx in 20 s; "
+        print(f"FAIL control: a good sender sent {seen} frames on {Starter.NS}/car/can/tx in 20 s; "
               "the observer cannot tell", file=sys.stderr)
         return 1
     time.sleep(1.0)  # let the control's last frames arrive before counting from zero
     with lock:
         frames.clear()
 
-    failures = []
-
-    def one(job):
-        kind, binary, base, k, param, value = job
-        name = f"{kind}_{param}_{k}"
-        params = dict(base)
-        params[param] = value
-        p = start(binary, name, params)
-        try:
-            out, err = p.communicate(timeout=30)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            out, err = p.communicate()
-            return f"{kind} {param}={value!r}: still running after 30 s (did not refuse)"
-        if p.returncode != 1:
-            return f"{kind} {param}={value!r}: exit {p.returncode}, want 1; stderr: {err.strip()[-300:]}"
-        if f"{param}'" not in err:
-            return f"{kind} {param}={value!r}: stderr does not name the parameter: {err.strip()[-300:]}"
-        return None
-
-    jobs = []
-    for kind, binary, base, table in (("sender", a.sender, SENDER_BASE, SENDER),
-                                      ("receiver", a.receiver, RECEIVER_BASE, RECEIVER)):
-        for k, (param, value) in enumerate(cases(table)):
-            jobs.append((kind, binary, base, k, param, value))
-    with concurrent.futures.ThreadPoolExecutor(max_workers=3) as pool:
-        for result in pool.map(one, jobs):
-            if result:
-                failures.append(result)
+    sender_cases, receiver_cases = list(cases(SENDER)), list(cases(RECEIVER))
+    failures = ["sender " + f for f in sender.refusals(sender_cases, SENDER_BASE, prefix="sender")]
+    failures += ["receiver " + f for f in receiver.refusals(receiver_cases, RECEIVER_BASE, prefix="receiver")]
     time.sleep(1.0)
     with lock:
         sent = list(frames)
@@ -176,7 +115,8 @@ def run(a, env):
         failures.append(f"the refused senders sent {len(sent)} frames (ids {sorted(set(sent))})")
     for f in failures:
         print("FAIL " + f, file=sys.stderr)
-    print(f"{len(jobs)} refused starts checked ({len(jobs) - len(failures)} ok), "
+    n = len(sender_cases) + len(receiver_cases)
+    print(f"{n} refused starts checked ({n - len(failures)} ok), "
           f"control sender frames seen: {seen}, frames from refused senders: {len(sent)}")
     return 1 if failures else 0
 

@@ -14,14 +14,14 @@ With the old 1 s wall-clock timer the reports came 10 simulated seconds apart, a
     receiver_simtime_diag_test.py --receiver devel/lib/can_to_ros/can_receiver_node
 """
 import argparse
-import math
 import os
-import socket
 import subprocess
 import sys
 import tempfile
 import threading
 import time
+
+from middleway_common.refusal import private_master  # a rosmaster of its own on a free port
 
 T0 = 1700000000.0
 RATE = 10.0          # replay speed
@@ -60,42 +60,18 @@ def write_log(path):
     return sorted(stamps)
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--receiver", required=True)
     a = ap.parse_args()
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOSTNAME="127.0.0.1")
-    env.pop("ROS_IP", None)
-    os.environ.update(env)
-    core = subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    try:
-        with tempfile.TemporaryDirectory() as d:
-            return run(a, env, d)
-    finally:
-        core.terminate()
-        core.wait(timeout=20)
+    with private_master() as env, tempfile.TemporaryDirectory() as d:
+        return run(a, env, d)
 
 
 def run(a, env, tmp):
-    import rosgraph
     import rospy
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
-    master = rosgraph.Master("/receiver_simtime_diag_test")
-    deadline = time.time() + 30
-    while not master.is_online():
-        if time.time() > deadline:
-            print("rosmaster did not come up", file=sys.stderr)
-            return 1
-        time.sleep(0.2)
     log = os.path.join(tmp, "drive.candump")
     stamps = write_log(log)
     rospy.init_node("receiver_simtime_diag_test", disable_signals=True)
