@@ -60,7 +60,9 @@ class ControllerNodelet : public nodelet::Nodelet {
     const auto hints = ros::TransportHints().tcpNoDelay();
     sub_setpoint_ = nh.subscribe("middleway/speed_setpoint", 10, &ControllerNodelet::onSetpoint, this, hints);
     sub_lead_ = nh.subscribe("car/lead", 10, &ControllerNodelet::onLead, this, hints);
-    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
+    // At the updater's period, forced: update() skips a tick that comes a little early.
+    diag_timer_ = nh.createTimer(ros::Duration(updater_->getPeriod()),
+                                 [this](const ros::TimerEvent&) { updater_->force_update(); });
     watchdog_timer_ = nh.createTimer(ros::Duration(1.0 / cfg.watchdog_rate_hz), &ControllerNodelet::onWatchdog, this);
   }
 

@@ -50,7 +50,9 @@ class EstimatorNodelet : public nodelet::Nodelet {
                               ros::TransportHints().tcpNoDelay());
     sub_tracks_ = nh.subscribe("car/radar/tracks", 10, &EstimatorNodelet::onRadarTracks, this,
                                ros::TransportHints().tcpNoDelay());
-    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
+    // At the updater's period, forced: update() skips a tick that comes a little early.
+    diag_timer_ = nh.createTimer(ros::Duration(updater_->getPeriod()),
+                                 [this](const ros::TimerEvent&) { updater_->force_update(); });
   }
 
   // dynamic_reconfigure: a bad request is refused, the old config kept and the request reverted.

@@ -63,7 +63,9 @@ class SelectorNodelet : public nodelet::Nodelet {
     sub_cruise_ = nh.subscribe("car/cruise", 10, &SelectorNodelet::onCruise, this, hints);
     sub_vsl_ = nh.subscribe("vsl/state", 10, &SelectorNodelet::onVsl, this, hints);
     sub_pr_ = nh.subscribe("middleway/prevailing_speed", 10, &SelectorNodelet::onPrevailing, this, hints);
-    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_->update(); });
+    // At the updater's period, forced: update() skips a tick that comes a little early.
+    diag_timer_ = nh.createTimer(ros::Duration(updater_->getPeriod()),
+                                 [this](const ros::TimerEvent&) { updater_->force_update(); });
   }
 
   void apply(const SpeedSelectorConfig& cfg) {
