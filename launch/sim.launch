@@ -67,9 +67,14 @@
     <param name="bag_topics" value="$(arg bag_topics)"/>
   </node>
 
-  <!-- Posted limits: the feed server on the simulation's clock (gps2vsl in vehicle.launch fetches it). -->
+  <!-- Posted limits: the feed server answers for the simulated time each request asks for
+       (gps2vsl in vehicle.launch fetches it in lockstep: the next line). -->
   <node pkg="gps2vsl" type="vsl_feed_server" name="vsl_feed_server" required="true" output="$(arg output)"
-        args="--schedule $(arg schedule) --layout deployed --port $(arg feed_port) --clock ros"/>
+        args="--schedule $(arg schedule) --layout deployed --port $(arg feed_port) --clock request"/>
+  <!-- Simulation only: gps2vsl fetches on its timer ticks, asks for the tick's simulated time and
+       waits for the answer before it publishes (gps2vsl's README, `lockstep`); the simulator waits
+       for every tick, so a changed limit arrives on the same cycle at any speed. -->
+  <param name="/gps2vsl/lockstep" value="true"/>
 
   <!-- The car's own launch file, unchanged but for the bus: the receiver reads /sim/can/frames
        instead of can0/can1 and the ACC_CONTROL sender publishes /car/can/tx instead of writing can0. -->

@@ -139,15 +139,14 @@ if(NOT MW_SANITIZE)
     # Regression: the stack in replay reproduces the recorded /middleway/state.
     add_rostest(test/regression_replay.test)
     # Lockstep: the same drive at unlimited speed twice, 10x and 1x gives identical summaries
-    # and recorded /middleway/state and /sim/truth. Under a constant posted limit: gps2vsl's
-    # feed fetch is HTTP on its own thread, the one exchange the lockstep does not wait for, so
-    # a limit that changes in the schedule can reach the stack a few cycles earlier or later
-    # (seen once in three runs through a drop at 40 s; see the package README).
+    # and recorded /middleway/state and /sim/truth, across two drops of the posted limit
+    # (70 -> 50 mph at 15.5 s, -> 30 at 24.15 s, 60 ms before a fetch): gps2vsl's feed fetches
+    # are in the lockstep (its `lockstep` parameter, the feed server's --clock request).
     add_test(NAME ${PROJECT_NAME}_determinism
              COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/determinism_check
-                     --factors 0,0,10,1 --duration 45 --
+                     --factors 0,0,10,1 --duration 30 --
                      --no-traffic --leader ${CMAKE_CURRENT_SOURCE_DIR}/test/scenarios/leader_steady.csv
-                     --schedule ${CMAKE_CURRENT_SOURCE_DIR}/test/scenarios/schedule_70.csv)
+                     --schedule ${CMAKE_CURRENT_SOURCE_DIR}/test/scenarios/schedule_drops_70_50_30.csv)
     set_tests_properties(${PROJECT_NAME}_determinism PROPERTIES TIMEOUT 400)
     # Every committed bag (bags/) still matches the message definitions it is replayed against.
     add_test(NAME bags_match_message_definitions

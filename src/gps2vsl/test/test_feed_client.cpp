@@ -21,9 +21,10 @@ namespace {
 // Runs scripts/vsl_feed_server on a free loopback port for the lifetime of the object.
 class FeedServer {
  public:
-  explicit FeedServer(const std::string& layout, bool tls = false) {
+  // clock: the server's --clock (wall: the schedule's 100 s row is never reached in a test).
+  explicit FeedServer(const std::string& layout, bool tls = false, const char* clock = "wall") {
     schedule_ = "/tmp/gps2vsl_test_schedule_" + std::to_string(::getpid()) + ".csv";
-    std::ofstream(schedule_) << "time_s,gantry_id,mph\n0,41,55\n0,42,60\n0,1,70\n";
+    std::ofstream(schedule_) << "time_s,gantry_id,mph\n0,41,55\n0,42,60\n0,1,70\n100,41,45\n";
     int fds[2];
     if (::pipe(fds) != 0) throw std::runtime_error("pipe");
     pid_ = ::fork();
@@ -36,7 +37,7 @@ class FeedServer {
                 GPS2VSL_TEST_TLS_DIR "/localhost.key", static_cast<char*>(nullptr));
       else
         ::execl("/usr/bin/python3", "python3", GPS2VSL_FEED_SERVER, "--schedule", schedule_.c_str(), "--layout",
-                layout.c_str(), "--port", "0", static_cast<char*>(nullptr));
+                layout.c_str(), "--port", "0", "--clock", clock, static_cast<char*>(nullptr));
       ::_exit(127);
     }
     ::close(fds[1]);
@@ -156,6 +157,34 @@ TEST(FeedClient, RequestsDuringAFetchAreMerged) {
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   EXPECT_FALSE(client.poll().has_value());  // 10 requests, 2 fetches
   EXPECT_EQ(client.requests_merged(), 9u);
+}
+
+// The simulator's lockstep (gps2vsl's `lockstep`): the query reaches the server with the fetch,
+// and wait_idle returns only once the result can be polled.
+TEST(FeedClient, QueryAndWaitIdleForTheLockstep) {
+  FeedServer server("deployed", false, "request");
+  FeedClient client(config(server.url()));
+  const auto limit_41 = [&client](const char* query) {
+    client.request(query);
+    EXPECT_TRUE(client.wait_idle(5.0)) << query;
+    const auto r = client.poll();  // no sleeping: the result is there when wait_idle returns
+    if (!r || !r->ok) return -1;
+    return parse_feed(r->body, {}, {}).postings.at(41).mph;
+  };
+  EXPECT_EQ(limit_41("at_s=99.999"), 55);  // the schedule's rows by hand: 55 from 0, 45 from 100
+  EXPECT_EQ(limit_41("at_s=100"), 45);
+  EXPECT_EQ(limit_41("at_s=0.5"), 55);
+  client.request();  // no at_s: this server refuses (HTTP 400)
+  ASSERT_TRUE(client.wait_idle(5.0));
+  const auto r = client.poll();
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->error, "HTTP 400");
+  EXPECT_TRUE(client.wait_idle(0.0));  // nothing requested: idle at once
+  server.fault("delay&seconds=0.6");
+  client.request("at_s=1");
+  EXPECT_FALSE(client.wait_idle(0.1));  // the fetch is still under way
+  EXPECT_TRUE(client.wait_idle(5.0));
+  EXPECT_TRUE(client.poll().has_value());
 }
 
 TEST(FeedClient, ConnectionRefusedAndBodyCap) {

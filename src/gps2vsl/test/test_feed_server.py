@@ -52,6 +52,28 @@ def test_deployed_layout_follows_the_schedule_in_wall_time(deployed):
     assert {r[2]: r[9] for r in rows} == {41: 45, 42: 60, 43: 70}
 
 
+def test_request_clock_answers_for_the_time_asked(schedule):
+    # The schedule above by hand: 41 posts 55 from 0 and 45 from 1.5; 43 appears at 1.5.
+    proc, base = start(["--schedule", str(schedule), "--layout", "deployed", "--port", "0", "--clock", "request"])
+    try:
+        def limits(at):
+            return {r[2]: r[9] for r in json.loads(get(f"{base}/vsl?at_s={at}")[1])}
+        assert limits("1.499999999") == {41: 55, 42: 60}
+        assert limits("1.5") == {41: 45, 42: 60, 43: 70}   # a row applies from its time on
+        assert limits("-1") == {}                           # before every row
+        assert limits("1000000000.25") == {41: 45, 42: 60, 43: 70}
+        time.sleep(1.7)                                     # wall time does not matter
+        assert limits("0.5") == {41: 55, 42: 60}
+        assert json.loads(get(base + "/control")[1])["time_s"] == 0.5
+        for bad in ("", "?at_s=nan", "?at_s=inf", "?at_s=x", "?at_s=1&at_s=2"):
+            with pytest.raises(urllib.error.HTTPError) as e:
+                get(base + "/vsl" + bad)
+            assert e.value.code == 400, bad
+    finally:
+        proc.kill()
+        proc.wait()
+
+
 def test_project_layout(schedule):
     proc, base = start(["--schedule", str(schedule), "--layout", "project", "--port", "0"])
     try:

@@ -120,13 +120,19 @@ FeedClient::~FeedClient() {
   worker_.join();
 }
 
-void FeedClient::request() {
+void FeedClient::request(const std::string& query) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (pending_ || busy_) ++merged_;
     pending_ = true;
+    pending_query_ = query;
   }
   wake_.notify_one();
+}
+
+bool FeedClient::wait_idle(double timeout_s) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  return idle_.wait_for(lock, std::chrono::duration<double>(timeout_s), [this] { return !(busy_ || pending_); });
 }
 
 std::optional<FetchResult> FeedClient::poll() {
@@ -154,14 +160,18 @@ void FeedClient::run() {
     if (stop_) return;
     pending_ = false;
     busy_ = true;
+    FeedClientConfig cfg = cfg_;
+    if (!pending_query_.empty())
+      cfg.url += (cfg.url.find('?') == std::string::npos ? "?" : "&") + pending_query_;
     lock.unlock();
     // The progress callback reads stop_ (atomic) so that a destructor aborts a hung transfer.
-    FetchResult r = fetch_once(cfg_, &stop_);
+    FetchResult r = fetch_once(cfg, &stop_);
     lock.lock();
     busy_ = false;
     if (stop_) return;
     done_.push_back(std::move(r));
     if (done_.size() > 16) done_.pop_front();  // nobody polling: keep the newest
+    if (!pending_) idle_.notify_all();  // the result is in done_ before a waiter wakes
   }
 }
 

@@ -20,6 +20,7 @@
 #include <middleway_common/topic_watch.h>
 #include <middleway_common/units.h>
 
+#include <cstdio>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -73,7 +74,12 @@ class Gps2VslNodelet : public nodelet::Nodelet {
     format_ = cfg.format;
     rule_ = cfg.rule;
     fetch_period_s_ = cfg.fetch_period_s;
+    lockstep_ = cfg.lockstep;
+    // A fetch ends within total_timeout_s (libcurl); the wait is a guard against a stuck worker.
+    lockstep_wait_s_ = 2.0 * cfg.feed.total_timeout_s + 1.0;
     client_ = std::make_unique<FeedClient>(cfg.feed);
+    if (lockstep_)
+      NODELET_WARN("gps2vsl: lockstep on (simulation only): every tick waits for its feed fetch");
     if (!cfg.feed.verify_tls) NODELET_WARN("gps2vsl: TLS certificate verification is OFF (verify_tls false)");
     NODELET_INFO("gps2vsl: %zu gantries, feed %s (%s layout), fetch every %.1f s, stale after %.1f s",
                  est_->gantries().all().size(), cfg.feed.url.c_str(), layout.c_str(), fetch_period_s_,
@@ -109,8 +115,13 @@ class Gps2VslNodelet : public nodelet::Nodelet {
     }
     if (v == FixVerdict::Reanchored) NODELET_WARN("gps2vsl: GPS jump confirmed; direction and gantry start over");
     if (est_->gantry_changed()) {
-      client_->request();  // on entering a gantry's range: fetch now, not in up to 5 s
-      last_request_s_ = ros::Time::now().toSec();
+      // On entering a gantry's range: fetch now, not in up to 5 s (in lockstep: on the next tick).
+      if (lockstep_) {
+        fetch_on_tick_ = true;
+      } else {
+        client_->request();
+        last_request_s_ = ros::Time::now().toSec();
+      }
       const auto s = est_->state(t_s);
       if (s.gantry_id >= 0)
         NODELET_INFO("gps2vsl: gantry %d (MM %.2f, %s) at MM %.2f, %.0f m ahead", s.gantry_id, s.gantry_mile_marker,
@@ -125,6 +136,17 @@ class Gps2VslNodelet : public nodelet::Nodelet {
     const ros::Time now = ros::Time::now();
     const double now_s = now.toSec();
     std::lock_guard<std::mutex> lock(mutex_);
+    if (lockstep_ && (fetch_on_tick_ || now_s - last_request_s_ >= fetch_period_s_ || now_s < last_request_s_)) {
+      // The feed answers for this tick's simulated time, and the answer is applied below.
+      char query[48];
+      std::snprintf(query, sizeof query, "at_s=%u.%09u", now.sec, now.nsec);
+      client_->request(query);
+      last_request_s_ = now_s;
+      fetch_on_tick_ = false;
+      ++lockstep_fetches_;
+      if (!client_->wait_idle(lockstep_wait_s_))
+        NODELET_ERROR("gps2vsl: lockstep: no answer from the feed client within %.1f s", lockstep_wait_s_);
+    }
     while (auto r = client_->poll()) {
       FetchOutcome o{now_s, r->ok, r->error, {}};
       if (!r->ok) last_fetch_detail_ = r->detail.empty() ? r->error : r->detail;
@@ -145,7 +167,7 @@ class Gps2VslNodelet : public nodelet::Nodelet {
       last_fetch_duration_s_ = r->duration_s;
       est_->on_fetch(o);
     }
-    if (now_s - last_request_s_ >= fetch_period_s_ || now_s < last_request_s_) {
+    if (!lockstep_ && (now_s - last_request_s_ >= fetch_period_s_ || now_s < last_request_s_)) {
       client_->request();
       last_request_s_ = now_s;
     }
@@ -226,6 +248,7 @@ class Gps2VslNodelet : public nodelet::Nodelet {
       conflicts += (conflicts.empty() ? "" : "; ") + std::to_string(id) + ": " + values;
     st.add("gantries with conflicting rows", conflicts.empty() ? "none" : conflicts);
     st.add("requests merged while busy", client_->requests_merged());
+    if (lockstep_) st.add("lockstep fetches (waited for)", lockstep_fetches_);
     st.add("last fetch duration s", last_fetch_duration_s_);
     st.add("last transport error", last_fetch_detail_);
     st.add("staleness limit s", lim.staleness_s());
@@ -253,6 +276,9 @@ class Gps2VslNodelet : public nodelet::Nodelet {
   FeedFormat format_;
   LimitRule rule_;
   double fetch_period_s_ = 0.0 /* NodeConfig's */, last_request_s_ = -1e300, last_fetch_duration_s_ = 0.0;
+  bool lockstep_ = false, fetch_on_tick_ = false;
+  double lockstep_wait_s_ = 0.0;
+  std::uint64_t lockstep_fetches_ = 0;
   ros::Time last_fix_stamp_;
   VslStateCore last_state_;
   std::string last_reason_, last_fetch_detail_;

@@ -13,10 +13,12 @@
 //      /middleway/state for SPEED, /car/cruise and /car/lead for PCM_CRUISE and DSU_CRUISE;
 //      publishFrames). The car's manager runs one worker thread in the simulator
 //      (launch/sim.launch), so the nodelets' callbacks run in the order of their inputs.
+// gps2vsl's feed fetches are in the lockstep too: with its `lockstep` parameter (sim.launch)
+// each fetch starts on a gps2vsl tick, asks the feed server for that tick's simulated time and
+// is applied before the tick's /vsl/state, which step 2 waits for.
 // Nothing in the loop waits on wall time but the optional pace (~time_factor, 0: as fast as
 // the stack allows) and a per-step guard (~step_timeout_s) that reports a stack that stopped
-// answering. The results then do not depend on the machine's speed or load: the residual is
-// gps2vsl's feed fetch, which runs on its own thread over HTTP (README.md, "Determinism").
+// answering. The results then do not depend on the machine's speed or load.
 //
 // Publishes  /clock, /sim/can/frames (can_to_ros/CanFrame), /gps/fix (nothing during GPS loss),
 //            /sim/truth (middleway_sim/SimTruth)
@@ -128,6 +130,11 @@ class SimNodelet : public nodelet::Nodelet {
     // Not set: the node runs at its own default, which sim_node_config.h takes from its struct.
     ros::param::get(sender_node + "/rate_hz", c.sender_rate_hz);
     ros::param::get(vsl_node + "/publish_rate_hz", c.vsl_rate_hz);
+    bool vsl_lockstep = false;
+    ros::param::get(vsl_node + "/lockstep", vsl_lockstep);
+    if (!vsl_lockstep)
+      NODELET_WARN("middleway_sim: %s/lockstep is not true: gps2vsl's feed fetches run on wall time, and a changed "
+                   "limit may arrive a cycle earlier or later from run to run", vsl_node.c_str());
     p.warnUnknown();
     if (!middleway::acceptOrFailStart(getName(), p, validate(c))) return;
     try {

@@ -39,8 +39,12 @@ class FeedClient {
   FeedClient& operator=(const FeedClient&) = delete;
 
   // Asks for a fetch; returns at once. Requests made while a fetch runs are merged into one
-  // fetch after it, so a slow server never queues up work.
-  void request();
+  // fetch after it, so a slow server never queues up work. query (e.g. "at_s=12.5"), when not
+  // empty, is appended to the URL of that fetch (the newest one wins when requests merge).
+  void request(const std::string& query = {});
+  // Blocks until no fetch is requested or under way, at most timeout_s of wall time; false on
+  // the timeout. Only for the simulator's lockstep (NodeConfig::lockstep): never on the car.
+  bool wait_idle(double timeout_s);
   // The oldest completed fetch not yet handed over, if any; never blocks on the network.
   std::optional<FetchResult> poll();
   bool busy() const;
@@ -53,8 +57,9 @@ class FeedClient {
   void run();
   FeedClientConfig cfg_;
   mutable std::mutex mutex_;
-  std::condition_variable wake_;
+  std::condition_variable wake_, idle_;
   bool pending_ = false, busy_ = false;
+  std::string pending_query_;
   std::atomic<bool> stop_{false};
   std::uint64_t merged_ = 0;
   std::deque<FetchResult> done_;

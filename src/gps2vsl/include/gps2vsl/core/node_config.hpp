@@ -23,6 +23,13 @@ struct NodeConfig {
   double fetch_period_s = 5.0;    // plus one fetch on every gantry change
   double publish_rate_hz = 10.0;  // /vsl/state, whatever the feed does
   bool deployed_topics = false;   // also the deployed system's topic names
+  // Simulation only (launch/sim.launch; never on the car: it blocks the callback thread on the
+  // network). Every fetch starts on a timer tick (a gantry change asks for one at the next
+  // tick), asks the feed for the limits at that tick's ROS time (`?at_s=`, vsl_feed_server
+  // --clock request), and the tick waits for the answer and applies it before publishing. The
+  // simulator waits for each tick's /vsl/state, so a changed limit reaches the stack on the
+  // same simulated cycle at any speed of the machine.
+  bool lockstep = false;
   // /gps/fix on /diagnostics (not behaviour: gps_timeout_s decides when the fix is lost). The
   // receivers seen run at 5 Hz (bags/gps_i24_wb_eb.bag) and 10 Hz (the simulator).
   middleway::TopicRate gps_fix{4.0, 12.0, 1.0};
@@ -60,6 +67,7 @@ void for_each_parameter(NodeConfig& c, F&& f) {
   f("gps_max_speed_mps", c.estimator.gps.max_speed_mps);
   f("gps_jump_slack_m", c.estimator.gps.jump_slack_m);
   f("deployed_topics", c.deployed_topics);
+  f("lockstep", c.lockstep);
   f("mm_locations_file", c.mm_locations_file);
   f("gantries_file", c.gantries_file);
   f("polygon_file", c.polygon_file);
