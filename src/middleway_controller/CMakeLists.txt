@@ -85,6 +85,7 @@ endif()
 
 # ---- ROS layer (src/ros): the three nodelets, their standalone nodes, the latency benchmark.
 add_library(${PROJECT_NAME}_nodelets
+  src/ros/clock_probe_nodelet.cpp
   src/ros/controller_nodelet.cpp
   src/ros/estimator_nodelet.cpp
   src/ros/selector_nodelet.cpp)

@@ -6,8 +6,16 @@ The nodelets take messages from several topics whose relative order on the wire 
 and read ros::Time::now(); so that both sides see the same sequence, this node plays the
 bag's inputs in lockstep: /clock = the message's header stamp (never backwards), then the
 message, then it waits for the chain's output of that message (/middleway/prevailing_speed for
-a radar cycle, /middleway/state for an ego speed) or a short settle time for inputs without
-output. The same sequence goes through one MiddlewayPipeline. Every cycle state must agree:
+a radar cycle, /middleway/state for an ego speed). Before each input a ping to ClockProbe, a
+nodelet in the chain's manager, must come back with the manager's ROS time equal to the
+published /clock: the new /clock has been taken in there (it travels on its own connection and
+is handled on roscpp's own thread), and every input written before the ping has been read into
+its reader's queue (one poll thread reads every connection), so an input never overtakes an
+earlier one on another topic. No wall-clock settle time decides anything: under load an input
+published 1 ms after a /clock was once handled at the old time (t=1059.02 on
+controller_scenario.bag, 3.02 s after the last /vsl/state: stale_vsl differed at the 3.0 s
+limit). Publishers are synchronous (queue_size None), so the wire order is the call order.
+The same sequence goes through one MiddlewayPipeline. Every cycle state must agree:
 mode, command published, u and v_des within 1e-9, the stale flags, the forward-collision
 warning (fcw, the command's chime flag, and its reason) and hold-back (and its reason).
 (~bag: the bag.)
@@ -27,11 +35,12 @@ from gps2vsl.msg import VslState
 from middleway_controller.msg import MiddlewayState, PrevailingSpeed
 from middleway_controller.pipeline import DriveMode, Pipeline, RadarTrack
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Header
 
 TOL = 1e-9
 INPUTS = {"/car/state": VehicleState, "/car/cruise": CruiseState, "/car/lead": LeadVehicle,
           "/car/radar/tracks": RadarTracks, "/vsl/state": VslState}
-SETTLE_S = 0.001
+PROBE_TIMEOUT_S = 10.0  # a guard only: a probe that never answers fails the test
 # The committed bags keep the lead fresh and never close in on it, so neither hold-back nor the
 # forward-collision warning would happen in them and their comparison would be vacuous. Both
 # sides therefore get the bag with two edits (the same input stream to both): the lead
@@ -78,16 +87,41 @@ class PipelineEqualsNodelets(unittest.TestCase):
             with cls.cond:
                 cls.live_pr.add(m.header.stamp)
                 cls.cond.notify_all()
+        cls.pong = None
+
+        def on_pong(m):
+            with cls.cond:
+                cls.pong = (m.seq, m.stamp)
+                cls.cond.notify_all()
         rospy.Subscriber("/middleway/state", MiddlewayState, on_state, queue_size=10000)
         rospy.Subscriber("/middleway/prevailing_speed", PrevailingSpeed, on_pr, queue_size=10000)
-        clock = rospy.Publisher("/clock", Clock, queue_size=100)
-        pubs = {t: rospy.Publisher(t, c, queue_size=100) for t, c in INPUTS.items()}
+        rospy.Subscriber("/clock_probe/pong", Header, on_pong, queue_size=100, tcp_nodelay=True)
+        # queue_size None: publish() writes to the connection before it returns (rospy's queued
+        # publishers write from a thread per connection, in any order across topics).
+        clock = rospy.Publisher("/clock", Clock, queue_size=None, tcp_nodelay=True)
+        ping = rospy.Publisher("/clock_probe/ping", Header, queue_size=None, tcp_nodelay=True)
+        pubs = {t: rospy.Publisher(t, c, queue_size=None, tcp_nodelay=True) for t, c in INPUTS.items()}
         deadline = time.time() + 60.0
         while time.time() < deadline and (pubs["/car/state"].get_num_connections() < 2 or
                                           min(p.get_num_connections() for p in pubs.values()) < 1 or
-                                          clock.get_num_connections() < 1):
+                                          clock.get_num_connections() < 1 or ping.get_num_connections() < 1):
             time.sleep(0.1)
         time.sleep(1.0)
+        cls.probes, cls.probe_retries = 0, 0
+
+        def barrier(now):
+            """Returns once the manager's ROS time is `now` and every earlier input has been read."""
+            while True:
+                cls.probes += 1
+                seq = cls.probes
+                ping.publish(Header(seq=seq))
+                with cls.cond:
+                    if not cls.cond.wait_for(lambda: cls.pong is not None and cls.pong[0] == seq,
+                                             timeout=PROBE_TIMEOUT_S):
+                        raise AssertionError("ClockProbe did not answer within %.0f s" % PROBE_TIMEOUT_S)
+                    if now is None or cls.pong[1] >= now:
+                        return
+                cls.probe_retries += 1  # the /clock has not arrived yet: ask again
 
         pipeline = Pipeline()
         cls.mine = {}
@@ -109,9 +143,9 @@ class PipelineEqualsNodelets(unittest.TestCase):
                 if now is None or stamp > now:
                     now = stamp
                     clock.publish(Clock(clock=now))
-                    time.sleep(SETTLE_S)
                     if pipeline.watchdog(now.to_sec()) is not None:
                         cls.pipeline_watchdog_states += 1
+                barrier(now)
                 if type(msg) is not INPUTS[topic]:
                     # a bag written before a message gained constants: same wire layout, new class
                     buf = io.BytesIO()
@@ -133,7 +167,7 @@ class PipelineEqualsNodelets(unittest.TestCase):
                     pipeline.add_lead(ts, msg.valid, msg.distance_m, msg.rel_speed_mps)
                 elif topic == "/vsl/state":
                     pipeline.add_vsl(ts, msg.valid, msg.in_corridor, msg.posted_limit_mps)
-                time.sleep(SETTLE_S)
+        barrier(now)
         time.sleep(0.5)
 
     @classmethod
@@ -170,9 +204,9 @@ class PipelineEqualsNodelets(unittest.TestCase):
         hold_back = sum(1 for s in self.mine.values() if s.hold_back)
         fcw = sum(1 for s in self.mine.values() if s.fcw)
         print("pipeline vs nodelets: %d cycles, %d disagree, modes %s, hold_back %d cycles, fcw %d cycles, "
-              "watchdog states live %d / pipeline %d" % (
+              "watchdog states live %d / pipeline %d; %d clock probes, %d of them repeated" % (
                   len(self.mine), len(bad), modes, hold_back, fcw, self.watchdog_states,
-                  self.pipeline_watchdog_states), file=sys.stderr)
+                  self.pipeline_watchdog_states, self.probes, self.probe_retries), file=sys.stderr)
         self.assertEqual(bad[:10], [])
         self.assertGreater(len(modes), 2, "the bag should exercise several modes")
         # The edits above must have made both states happen (else their comparison is vacuous):
