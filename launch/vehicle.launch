@@ -27,8 +27,13 @@
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="$(arg output)" required="true"/>
 
+  <!-- Each loader below only asks the manager to load its nodelet and keeps a bond with it
+       (steady timers): it needs no time. Under use_sim_time (the simulator) the /clock at 100 Hz
+       woke each loader for nothing: 0.3-0.4 % of a core each in scripts/budget. The remap is
+       passed to the nodelet too, which does not use /clock (its time is the manager's). -->
   <node pkg="nodelet" type="nodelet" name="can_receiver" output="$(arg output)"
         args="load can_to_ros/CanReceiverNodelet $(arg manager)">
+    <remap from="/clock" to="clock_unused_by_loader"/>
     <param if="$(eval bus == 'sim')" name="source" value="topic"/>
     <param if="$(eval bus == 'sim')" name="frame_topic" value="/sim/can/frames"/>
     <param unless="$(eval bus == 'sim')" name="source" value="socketcan"/>
@@ -40,6 +45,7 @@
 
   <node pkg="nodelet" type="nodelet" name="accel_command_sender" output="$(arg output)"
         args="load can_to_ros/AccelCommandSenderNodelet $(arg manager)">
+    <remap from="/clock" to="clock_unused_by_loader"/>
     <param name="sink" value="$(eval 'topic' if bus == 'sim' else 'socketcan')"/>
     <param name="iface" value="$(arg powertrain_iface)"/>
     <param name="read_only" value="$(arg read_only)"/>

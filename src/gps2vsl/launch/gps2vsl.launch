@@ -18,6 +18,8 @@
   </node>
   <node unless="$(eval manager == '')" pkg="nodelet" type="nodelet" name="gps2vsl"
         args="load gps2vsl/Gps2VslNodelet $(arg manager)" output="$(arg output)">
+    <!-- The loader needs no time (the nodelet takes the manager's): no /clock to wake it -->
+    <remap from="/clock" to="clock_unused_by_loader"/>
     <rosparam command="load" file="$(arg params)"/>
     <param name="feed_url" value="$(arg feed_url)"/>
     <param name="feed_layout" value="$(arg feed_layout)"/>

@@ -16,12 +16,20 @@
     <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="$(arg output)">
       <param name="num_worker_threads" value="2"/>
     </node>
+    <!-- The loaders need no time: under use_sim_time the /clock would wake each for nothing
+         (launch/vehicle.launch says more); the nodelets take the manager's time. -->
     <node pkg="nodelet" type="nodelet" name="prevailing_speed_estimator"
-          args="load middleway_controller/EstimatorNodelet $(arg manager)" output="$(arg output)"/>
+          args="load middleway_controller/EstimatorNodelet $(arg manager)" output="$(arg output)">
+      <remap from="/clock" to="clock_unused_by_loader"/>
+    </node>
     <node pkg="nodelet" type="nodelet" name="speed_selector"
-          args="load middleway_controller/SelectorNodelet $(arg manager)" output="$(arg output)"/>
+          args="load middleway_controller/SelectorNodelet $(arg manager)" output="$(arg output)">
+      <remap from="/clock" to="clock_unused_by_loader"/>
+    </node>
     <node pkg="nodelet" type="nodelet" name="speed_controller"
-          args="load middleway_controller/ControllerNodelet $(arg manager)" output="$(arg output)"/>
+          args="load middleway_controller/ControllerNodelet $(arg manager)" output="$(arg output)">
+      <remap from="/clock" to="clock_unused_by_loader"/>
+    </node>
   </group>
 
   <group if="$(arg separate)">

@@ -191,6 +191,8 @@ class SimNodelet : public nodelet::Nodelet {
     bag_cv_.notify_one();
   }
   void writeBag() {
+    // The simulator's data logger (rosbag record's part on the car): budget counts it apart.
+    pthread_setname_np(pthread_self(), "middleway_sim");
     std::unique_lock<std::mutex> lock(bag_mutex_);
     while (true) {
       bag_cv_.wait(lock, [this] { return !bag_queue_.empty() || bag_closing_; });
