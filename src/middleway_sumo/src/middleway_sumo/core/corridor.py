@@ -26,6 +26,7 @@ LANES = 4
 RAMP_THRESHOLD_VEH_H = 250.0
 DEMAND_INTERVAL_S = 300.0
 CDT_OFFSET_S = -5 * 3600.0   # the corridor's local time in July (CDT = UTC-5)
+CONGESTED_MPH = 45.0         # a station bin below this is congested
 
 
 class DataError(Exception):
@@ -170,3 +171,154 @@ def derive_ramps(rds, t0, t1, stations):
         elif mean_dq < -RAMP_THRESHOLD_VEH_H and mean_qu > 0:
             ramps.append(Ramp("off", mid, u, d, share=min(0.5, max(0.0, -mean_dq / mean_qu))))
     return ramps, q
+
+
+INITIAL_STATE_S = 120.0   # the road's state at the start: the stations' mean over the first 2 min
+
+
+def initial_state(rds, t0, stations):
+    """Per station: (density per lane in veh/m, speed in m/s) at the window's start, from the
+    station's mean flow and speed over [t0, t0 + INITIAL_STATE_S): k = (q / 4) / v."""
+    out = {}
+    for mm in stations:
+        _, vs = station_series(rds, mm, t0, t0 + INITIAL_STATE_S, rds.speed_mph)
+        _, qs = station_series(rds, mm, t0, t0 + INITIAL_STATE_S, rds.volume_veh)
+        vs = [v for v in vs if v is not None and v > 0.0]
+        qs = [q for q in qs if q is not None]
+        if not vs or not qs:
+            out[mm] = (0.0, 0.0)
+            continue
+        v_mps = sum(vs) / len(vs) * MPS_PER_MPH
+        q_lane_veh_s = sum(qs) / len(qs) / LANES / 30.0
+        out[mm] = (q_lane_veh_s / v_mps, v_mps)
+    return out
+
+
+def boundary_speeds(rds, mm, t0, t1):
+    """Per demand interval: the station's mean speed (m/s) when it is congested (below
+    CONGESTED_MPH), else None (free flow: vehicles enter as fast as is safe)."""
+    n_int = max(1, int(math.ceil((t1 - t0) / DEMAND_INTERVAL_S)))
+    out = []
+    for i in range(n_int):
+        a = t0 + i * DEMAND_INTERVAL_S
+        _, vs = station_series(rds, mm, a, min(t1, a + DEMAND_INTERVAL_S), rds.speed_mph)
+        vs = [v for v in vs if v is not None]
+        mean = sum(vs) / len(vs) if vs else None
+        out.append(mean * MPS_PER_MPH if mean is not None and mean < CONGESTED_MPH else None)
+    return out
+
+
+@dataclass
+class HumanDriver:
+    """SUMO IDM parameters of the human drivers."""
+    tau_s: float = 1.2                 # desired time gap T
+    min_gap_m: float = 2.5             # standstill gap s0
+    length_m: float = 4.8
+    accel_mps2: float = 1.5
+    decel_mps2: float = 3.0
+    delta: float = 4.0                 # IDM acceleration exponent
+    speed_factor: str = "normc(1.0,0.1,0.75,1.25)"
+
+
+FD_MIN_MPS = 10.0   # below: 30 s bins mix standing and moving traffic (stop-and-go), no equilibrium
+DESIRED_SPEED_MPS = 70 * MPS_PER_MPH   # the lane speed x the speed factor's mean (1.0)
+
+
+def idm_spacing_m(v_mps, hd, v0_mps=DESIRED_SPEED_MPS):
+    """IDM equilibrium: front-to-front spacing at speed v."""
+    r = min(0.9999, v_mps / v0_mps)
+    return hd.length_m + (hd.min_gap_m + v_mps * hd.tau_s) / math.sqrt(1.0 - r ** hd.delta)
+
+
+def idm_capacity_veh_s(hd, v0_mps=DESIRED_SPEED_MPS):
+    """Largest equilibrium flow per lane (veh/s) over the speeds below v0."""
+    return max(v / idm_spacing_m(v, hd, v0_mps) for v in (v0_mps * i / 2000.0 for i in range(1, 2000)))
+
+
+def congested_points(rds):
+    """(speed m/s, spacing per lane m) of every bin with FD_MIN_MPS <= v < CONGESTED_MPH."""
+    out = []
+    for key, v_mph in rds.speed_mph.items():
+        q = rds.volume_veh.get(key)
+        v = v_mph * MPS_PER_MPH
+        if q and q > 0 and FD_MIN_MPS <= v < CONGESTED_MPH * MPS_PER_MPH:
+            out.append((v, v / (q / LANES / 30.0)))
+    return out
+
+
+def window_mean(rds, mm, t0, t1, table):
+    vals = [table[(mm, t)] for t in rds.times_unix if t0 < t <= t1 and (mm, t) in table]
+    return sum(vals) / len(vals) if vals else None
+
+
+def queue_head(rds, t0, t1, stations):
+    """The head of the window's queue: the most downstream pair of consecutive stations (u, d)
+    whose mean speed over (t0, t1] is congested at u (< CONGESTED_MPH) and free at d; None if
+    there is no such pair."""
+    st = sorted(stations)   # ascending mm = from downstream to upstream
+    for d, u in zip(st, st[1:]):
+        vu, vd = window_mean(rds, u, t0, t1, rds.speed_mph), window_mean(rds, d, t0, t1, rds.speed_mph)
+        if vu is not None and vd is not None and vu < CONGESTED_MPH <= vd:
+            return u, d
+    return None
+
+
+def discharge_flow_veh_s(rds, t0, t1, stations):
+    """Queue discharge flow per lane (veh/s): the mean flow over (t0, t1] at the first free
+    station downstream of the window's queue head (queue_head). A window without a head in it
+    takes the whole file's: the mean flow per lane at a station in every bin in which it is
+    free and the station just upstream is congested."""
+    head = queue_head(rds, t0, t1, stations)
+    if head is not None:
+        q = window_mean(rds, head[1], t0, t1, rds.volume_veh)
+        if q is not None:
+            return q / LANES / 30.0
+    st = sorted(rds.stations_mm, reverse=True)
+    qs = []
+    for t in rds.times_unix:
+        for u, d in zip(st, st[1:]):
+            vu, vd, qd = rds.speed_mph.get((u, t)), rds.speed_mph.get((d, t)), rds.volume_veh.get((d, t))
+            if vu is not None and vd is not None and qd is not None and vu < CONGESTED_MPH <= vd:
+                qs.append(qd / LANES / 30.0)
+    if len(qs) < 10:
+        raise DataError("RDS file %s: fewer than 10 queue-discharge bins; no congestion to fit to" % rds.path)
+    return sum(qs) / len(qs)
+
+
+def fit_human_driver(rds, capacity_veh_s):
+    """The human drivers' IDM from the RDS file's fundamental diagram (the rule, written down):
+    (1) s0 and T by least squares of the IDM equilibrium spacing on the congested bins
+    (congested_points; linear in s0 and T for a given delta); (2) delta such that the IDM's
+    equilibrium capacity equals capacity_veh_s (the measured queue discharge flow,
+    discharge_flow_veh_s).
+    (1) depends on delta through the free-speed factor: three rounds of (1)-(2) converge."""
+    pts = congested_points(rds)
+    if len(pts) < 50:
+        raise DataError("RDS file %s: %d congested bins, too few to fit the car-following model" % (rds.path, len(pts)))
+    cap = capacity_veh_s
+    hd = HumanDriver()
+    for _ in range(3):
+        # spacing - length = s0 * g + T * v * g, g = 1 / sqrt(1 - (v/v0)^delta)
+        sgg = sgv = svv = sgy = svy = 0.0
+        for v, sp in pts:
+            g = 1.0 / math.sqrt(1.0 - min(0.9999, v / DESIRED_SPEED_MPS) ** hd.delta)
+            y = sp - hd.length_m
+            sgg += g * g
+            sgv += g * v * g
+            svv += (v * g) ** 2
+            sgy += g * y
+            svy += v * g * y
+        det = sgg * svv - sgv * sgv
+        hd.min_gap_m = (svv * sgy - sgv * svy) / det
+        hd.tau_s = (sgg * svy - sgv * sgy) / det
+        if not (0.5 <= hd.min_gap_m <= 40.0 and 0.3 <= hd.tau_s <= 4.0):
+            raise DataError("RDS file %s: fitted IDM s0 = %.2f m, T = %.2f s outside a usable range"
+                            % (rds.path, hd.min_gap_m, hd.tau_s))
+        lo, hi = 1.0, 60.0   # capacity grows with delta: bisection
+        for _ in range(40):
+            hd.delta = 0.5 * (lo + hi)
+            if idm_capacity_veh_s(hd) < cap:
+                lo = hd.delta
+            else:
+                hi = hd.delta
+    return hd

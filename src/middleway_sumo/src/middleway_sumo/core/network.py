@@ -2,6 +2,7 @@
 signs of a corridor window. Everything from the corridor module's tables and rules."""
 import os
 import subprocess
+import xml.etree.ElementTree as ET
 from xml.sax.saxutils import quoteattr
 
 from . import corridor as C
@@ -11,14 +12,7 @@ RAMP_LENGTH_M = 300.0
 ACCEL_LANE_M = 250.0
 LANE_SPEED_MPS = 70 * C.MPS_PER_MPH   # the corridor's unrestricted limit (70 mph)
 RAMP_SPEED_MPS = 20.0
-# Human drivers: SUMO's IDM with a spread of desired speeds (ASSUMED, not calibrated).
-HUMAN_VTYPE = ('<vType id="human" vClass="passenger" carFollowModel="IDM" accel="1.5" decel="3.0" '
-               'emergencyDecel="9.0" tau="1.2" minGap="2.5" length="4.8" speedFactor="normc(1.0,0.1,0.75,1.25)" '
-               'lcStrategic="1.0" lcCooperative="1.0" color="0.7,0.7,0.7"/>')
-CONTROLLED_VTYPE = ('<vType id="middleway" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
-                    'emergencyDecel="9.0" speedFactor="1.0" color="0.6,0.2,0.8"/>')  # RAV4 length
-
-
+MIN_INITIAL_SPACING_M = 10.0   # no initial vehicle closer than this to the one ahead (4.8 m long)
 def _attrs(**kw):
     return " ".join("%s=%s" % (k, quoteattr(str(v))) for k, v in kw.items())
 
@@ -26,12 +20,16 @@ def _attrs(**kw):
 class Network:
     """A window [mm_lo, mm_hi] of the corridor over [t0, t1) (unix s)."""
 
-    def __init__(self, rds, gantry_table, mm_hi, mm_lo, t0, t1):
+    def __init__(self, rds, gantry_table, mm_hi, mm_lo, t0, t1, human=None, initial_state=True):
         self.rds, self.mm_hi, self.mm_lo, self.t0, self.t1 = rds, mm_hi, mm_lo, t0, t1
         self.gantry_table = gantry_table
         self.stations = [mm for mm in rds.stations_mm if mm_lo <= mm <= mm_hi]
         if len(self.stations) < 2:
             raise C.DataError("fewer than 2 RDS stations between MM %.2f and %.2f" % (mm_lo, mm_hi))
+        # human drivers: IDM fitted to the stations' fundamental diagram and the queue discharge
+        self.capacity_veh_s = C.discharge_flow_veh_s(rds, t0, t1, self.stations)
+        self.human = human if human is not None else C.fit_human_driver(rds, self.capacity_veh_s)
+        self.initial_state = initial_state
         self.ramps, self.station_flows = C.derive_ramps(rds, t0, t1, self.stations)
         self.x0 = C.mm_to_x(mm_hi)
 
@@ -48,7 +46,8 @@ class Network:
         points.sort(key=lambda p: -p[1])
         self.main_edges = []
         self.station_edge = {}
-        prev = None
+        self.edge_x = {}   # main edge -> (x start, x end, first main lane)
+        prev, prev_x = None, None
         k = 0
         for j, (name, mm) in enumerate(points):
             x = self.x(mm)
@@ -68,6 +67,7 @@ class Network:
                 edges.append('<edge %s/>' % _attrs(id=eid, **{"from": prev}, to=name, numLanes=C.LANES,
                                                    speed="%.3f" % LANE_SPEED_MPS))
                 self.main_edges.append(eid)
+                self.edge_x[eid] = (prev_x, x, 0)
                 if prev.startswith("st") or prev == "start":
                     self.station_edge[float(prev[2:]) if prev != "start" else self.mm_hi] = eid
             if name.startswith("on"):
@@ -78,12 +78,13 @@ class Network:
                 edges.append('<edge %s/>' % _attrs(id=eid, **{"from": name}, to=name + "_acc", numLanes=C.LANES + 1,
                                                    speed="%.3f" % LANE_SPEED_MPS))
                 self.main_edges.append(eid)
-                prev = name + "_acc"
+                self.edge_x[eid] = (x, x + acc_m, 1)   # lane 0 is the acceleration lane
+                prev, prev_x = name + "_acc", x + acc_m
                 continue
             if name.startswith("off"):
                 edges.append('<edge %s/>' % _attrs(id=name, **{"from": name}, to=name + "_dst", numLanes=1,
                                                    speed=RAMP_SPEED_MPS))
-            prev = name
+            prev, prev_x = name, x
         # stations exactly at a ramp node have no edge of their own: the next main edge
         for mm in self.stations:
             if mm not in self.station_edge:
@@ -99,46 +100,101 @@ class Network:
         if r.returncode != 0:
             raise RuntimeError("netconvert failed: " + r.stderr.strip()[-500:])
         self.net_file = net
+        self.lane_length_m = {ln.get("id"): float(ln.get("length")) for ln in ET.parse(net).getroot().iter("lane")}
         self.routes_file = self._write_demand(out_dir, penetration)
         self.add_file = self._write_additional(out_dir)
         return self
 
+    def _destinations(self, from_mm):
+        """(destination edge, share) of a vehicle entering the main line at from_mm: each
+        off-ramp downstream takes its share of what is left, the rest leaves at the end."""
+        dests, survive = [], 1.0
+        for r in sorted([r for r in self.ramps if r.kind == "off"], key=lambda r: -r.mm):
+            if r.mm < from_mm:
+                dests.append(("off%.3f" % r.mm, survive * r.share))
+                survive *= 1.0 - r.share
+        dests.append((self.main_edges[-1], survive))
+        return dests
+
+    def _vtypes(self, penetration):
+        h = self.human
+        return ['<vTypeDistribution id="mix">',
+                '  <vType %s/>' % _attrs(id="human_d", vClass="passenger", carFollowModel="IDM", accel=h.accel_mps2,
+                                         decel=h.decel_mps2, emergencyDecel="9.0", tau="%.3f" % h.tau_s,
+                                         minGap="%.2f" % h.min_gap_m, length=h.length_m, delta=h.delta,
+                                         speedFactor=h.speed_factor, probability="%.6f" % (1.0 - penetration),
+                                         color="0.7,0.7,0.7"),
+                '  <vType id="middleway_d" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
+                'emergencyDecel="9.0" speedFactor="1.0" probability="%.6f" color="0.6,0.2,0.8"/>' % penetration,
+                '</vTypeDistribution>']
+
+    def _initial_vehicles(self):
+        """The road at the window's start as the stations measured it (corridor.initial_state):
+        on each main edge, per main lane, vehicles evenly spaced at the measured density of the
+        nearest station and at its measured speed. Destinations by the off-ramp shares, assigned
+        in turn (deterministic)."""
+        out = []
+        state = C.initial_state(self.rds, self.t0, self.stations)
+        st_x = sorted((self.x(mm), mm) for mm in self.stations)
+        n = 0
+        for k, eid in enumerate(self.main_edges):
+            xa, xb, lane0 = self.edge_x[eid]
+            lanes = [lane0 + i for i in range(C.LANES)]
+            length = min(self.lane_length_m.get("%s_%d" % (eid, ln), xb - xa) for ln in lanes)
+            mid = 0.5 * (xa + xb)
+            mm = min(st_x, key=lambda s: abs(s[0] - mid))[1]
+            k_per_m, v_mps = state[mm]
+            if k_per_m <= 0.0:
+                continue
+            dests = self._destinations(C.x_to_mm(self.x0 + xa))
+            spacing = max(1.0 / k_per_m, MIN_INITIAL_SPACING_M)
+            for i, ln in enumerate(lanes):
+                pos = spacing * (0.5 + i / float(C.LANES))  # lanes staggered
+                while pos < length - 5.0:
+                    frac = ((n * 0.618034) % 1.0)   # golden-ratio sequence over the shares
+                    acc, did = 0.0, dests[-1][0]
+                    for d, share in dests:
+                        acc += share
+                        if frac < acc:
+                            did = d
+                            break
+                    # insertionChecks none: placed exactly as measured (SUMO would otherwise hold back
+                    # the vehicles closer than its own model's safe gap and insert them later)
+                    out.append('<trip %s/>' % _attrs(id="i_%d_%s_%d" % (k, did, n), type="mix", depart="0.00",
+                                                     **{"from": eid}, to=did, departPos="%.1f" % pos,
+                                                     departLane=ln, departSpeed="%.2f" % v_mps,
+                                                     insertionChecks="none"))
+                    n += 1
+                    pos += spacing
+        return out
+
     def _write_demand(self, out_dir, penetration):
-        """Flows per origin and destination and 5 min interval (corridor module's ramp rule)."""
+        """The vehicles on the road at the start, then flows per origin and destination and
+        5 min interval (corridor module's ramp rule). The main-line inflow enters at the top
+        station's measured speed of the interval when that is congested (corridor.boundary_speeds)."""
         top = max(self.stations)
         origins = [("m0", self.mm_hi + 1.0, self.station_flows[top])]
         origins += [(r.kind + "%.3f" % r.mm, r.mm, r.flows_veh_h) for r in self.ramps if r.kind == "on"]
-        offs = sorted([r for r in self.ramps if r.kind == "off"], key=lambda r: -r.mm)
-        lines = [HUMAN_VTYPE, CONTROLLED_VTYPE,
-                 '<vTypeDistribution id="mix">',
-                 '  <vType id="human_d" vClass="passenger" carFollowModel="IDM" accel="1.5" decel="3.0" '
-                 'emergencyDecel="9.0" tau="1.2" minGap="2.5" length="4.8" speedFactor="normc(1.0,0.1,0.75,1.25)" '
-                 'probability="%.6f" color="0.7,0.7,0.7"/>' % (1.0 - penetration),
-                 '  <vType id="middleway_d" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
-                 'emergencyDecel="9.0" speedFactor="1.0" probability="%.6f" color="0.6,0.2,0.8"/>' % penetration,
-                 '</vTypeDistribution>']
+        top_speed = C.boundary_speeds(self.rds, top, self.t0, self.t1)
         flows = []
         for oid, omm, q in origins:
-            dests, survive = [], 1.0
-            for r in offs:
-                if r.mm < omm:
-                    dests.append(("off%.3f" % r.mm, survive * r.share))
-                    survive *= 1.0 - r.share
-            dests.append((self.main_edges[-1], survive))
+            dests = self._destinations(omm)
             for i, qi in enumerate(q):
                 b = i * C.DEMAND_INTERVAL_S
                 e = min((i + 1) * C.DEMAND_INTERVAL_S, self.t1 - self.t0)
+                speed = "%.2f" % top_speed[i] if (oid == "m0" and top_speed[i] is not None) else "max"
                 for did, share in dests:
                     vph = qi * share
                     if vph < 1.0 or e <= b:
                         continue
                     flows.append((b, '<flow %s/>' % _attrs(id="f_%s_%s_%d" % (oid, did, i), type="mix", begin=b, end=e,
                                                            **{"from": oid}, to=did, vehsPerHour="%.1f" % vph,
-                                                           departLane="best", departSpeed="max")))
+                                                           departLane="best", departSpeed=speed)))
         flows.sort(key=lambda f: f[0])
+        init = self._initial_vehicles() if self.initial_state else []
         path = os.path.join(out_dir, "corridor.rou.xml")
         with open(path, "w") as f:
-            f.write("<routes>\n  " + "\n  ".join(lines + [x for _, x in flows]) + "\n</routes>\n")
+            f.write("<routes>\n  " + "\n  ".join(self._vtypes(penetration) + init + [x for _, x in flows]) + "\n</routes>\n")
         return path
 
     def _write_additional(self, out_dir):

@@ -21,7 +21,7 @@ SET_SPEED_MPS = 32.0           # ASSUMED driver set speed (the deployment's cap)
 PAPER_RULE_TOL_MPS = 0.5       # paper's figure rule: |v - v_vsl| <= tol is "at" the limit
 HARD_BRAKE_MPS2 = -3.0
 STATION_HALF_WIDTH_M = 50.0    # simulated station speed: vehicles within +-50 m of the station
-MIN_GAP_M = 2.5                # the controlled vType's minGap (network.CONTROLLED_VTYPE)
+MIN_GAP_M = 2.5                # the controlled vType's minGap (network.Network._vtypes, middleway_d)
 
 
 @dataclass
@@ -242,6 +242,7 @@ def run(cfg: RunConfig, trace=None):
         traci.close()
     row = _row(cfg, rds, m, dur, x_end)
     row["_cost"] = cost
+    row["_human"] = net.human   # the human drivers' fitted IDM (corridor.fit_human_driver)
     if cfg.record_stations:
         row["_stations"] = {k: a[0] / a[1] for k, a in station_acc.items()}
         row["_t0"] = t0
