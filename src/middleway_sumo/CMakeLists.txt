@@ -18,4 +18,8 @@ if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
   add_test(NAME ${PROJECT_NAME}_test_study
     COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_study.py)
   set_tests_properties(${PROJECT_NAME}_test_study PROPERTIES TIMEOUT 400)
+  # The morning's queue appears at p = 0 on a short stretch around its head (test/test_speed_field.py).
+  add_test(NAME ${PROJECT_NAME}_test_speed_field
+    COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_speed_field.py)
+  set_tests_properties(${PROJECT_NAME}_test_speed_field PROPERTIES TIMEOUT 300)
 endif()

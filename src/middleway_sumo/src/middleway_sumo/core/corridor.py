@@ -210,14 +210,17 @@ def boundary_speeds(rds, mm, t0, t1):
 
 @dataclass
 class HumanDriver:
-    """SUMO IDM parameters of the human drivers."""
-    tau_s: float = 1.2                 # desired time gap T
-    min_gap_m: float = 2.5             # standstill gap s0
+    """SUMO IDM parameters of the human drivers. tau_s, min_gap_m and delta are fitted to the
+    RDS file (fit_human_driver); accel_mps2 and lc_assertive were chosen by the speed field's
+    RMSE (README, "The speed field at p = 0"); the rest are SUMO's or common values."""
+    tau_s: float = 1.2                 # desired time gap T (fitted)
+    min_gap_m: float = 2.5             # standstill gap s0 (fitted)
     length_m: float = 4.8
-    accel_mps2: float = 1.5
+    accel_mps2: float = 2.5            # chosen by RMSE among 1.5 and 2.5 (2024-07-08)
     decel_mps2: float = 3.0
-    delta: float = 4.0                 # IDM acceleration exponent
+    delta: float = 4.0                 # IDM acceleration exponent (fitted)
     speed_factor: str = "normc(1.0,0.1,0.75,1.25)"
+    lc_assertive: float = 3.0          # SUMO's lcAssertive (default 1): chosen by RMSE among 1 and 3
 
 
 FD_MIN_MPS = 10.0   # below: 30 s bins mix standing and moving traffic (stop-and-go), no equilibrium

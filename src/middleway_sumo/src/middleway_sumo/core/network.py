@@ -9,7 +9,7 @@ from . import corridor as C
 from .env import sumo_binary
 
 RAMP_LENGTH_M = 300.0
-ACCEL_LANE_M = 250.0
+ACCEL_LANE_M = 500.0   # chosen by the speed field's RMSE among 250 and 500 m (README)
 LANE_SPEED_MPS = 70 * C.MPS_PER_MPH   # the corridor's unrestricted limit (70 mph)
 RAMP_SPEED_MPS = 20.0
 MIN_INITIAL_SPACING_M = 10.0   # no initial vehicle closer than this to the one ahead (4.8 m long)
@@ -121,7 +121,8 @@ class Network:
         return ['<vTypeDistribution id="mix">',
                 '  <vType %s/>' % _attrs(id="human_d", vClass="passenger", carFollowModel="IDM", accel=h.accel_mps2,
                                          decel=h.decel_mps2, emergencyDecel="9.0", tau="%.3f" % h.tau_s,
-                                         minGap="%.2f" % h.min_gap_m, length=h.length_m, delta=h.delta,
+                                         minGap="%.2f" % h.min_gap_m, length=h.length_m, delta="%.3f" % h.delta,
+                                         lcAssertive=h.lc_assertive,
                                          speedFactor=h.speed_factor, probability="%.6f" % (1.0 - penetration),
                                          color="0.7,0.7,0.7"),
                 '  <vType id="middleway_d" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
