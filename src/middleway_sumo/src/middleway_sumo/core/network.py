@@ -13,6 +13,8 @@ ACCEL_LANE_M = 500.0   # chosen by the speed field's RMSE among 250 and 500 m (R
 LANE_SPEED_MPS = 70 * C.MPS_PER_MPH   # the corridor's unrestricted limit (70 mph)
 RAMP_SPEED_MPS = 20.0
 MIN_INITIAL_SPACING_M = 10.0   # no initial vehicle closer than this to the one ahead (4.8 m long)
+
+
 def _attrs(**kw):
     return " ".join("%s=%s" % (k, quoteattr(str(v))) for k, v in kw.items())
 
