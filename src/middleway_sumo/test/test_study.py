@@ -44,7 +44,7 @@ class Study(unittest.TestCase):
         for r in rs:
             self.assertEqual(r["error"], "")
             self.assertEqual(int(r["collisions"]), 0, r)
-            # traffic flowed through (the road starts empty: in 120 s only the first vehicles arrive)
+            # traffic flowed through (a 3.2 km window in 120 s: a conservative lower bound)
             self.assertGreater(float(r["out_per_hour"]), 100.0, r)
 
     def test_full_penetration_keeps_to_the_limit(self):
