@@ -114,6 +114,9 @@ if(NOT MW_SANITIZE)
   target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${middleway_common_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
   target_compile_options(${PROJECT_NAME}_nodelet PRIVATE -Wall -Wextra)
+  # The standalone node: rosrun middleway_sim sim_node (exit 1 when the nodelet refuses).
+  middleway_add_nodelet_node(sim_node NODELET_TYPE ${PROJECT_NAME}/SimNodelet
+    LIBRARY ${PROJECT_NAME}_nodelet NODE_NAME middleway_sim)
   install(TARGETS ${PROJECT_NAME}_nodelet
           ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
           LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -151,6 +154,12 @@ if(NOT MW_SANITIZE)
     # drive's argument check: generated bad inputs give exit 2, one line, no file touched.
     add_test(NAME ${PROJECT_NAME}_drive_args
              COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/test_drive_args.py)
+    # Every numeric parameter of the simulator nodelet: NaN, +-Inf, a negative and an
+    # out-of-range value each refuse the start (exit 1, the parameter named).
+    add_test(NAME ${PROJECT_NAME}_param_refusal
+             COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/param_refusal_test.py
+                     --node $<TARGET_FILE:sim_node>)
+    set_tests_properties(${PROJECT_NAME}_param_refusal PROPERTIES TIMEOUT 400)
     # The soak, 10 simulated minutes (the 4-hour run is `rosrun middleway_sim soak --hours 4`):
     # faults every 2 min reflected on /diagnostics within their limits, no crash, RSS flat.
     add_test(NAME ${PROJECT_NAME}_soak_10min
@@ -160,15 +169,14 @@ if(NOT MW_SANITIZE)
     # Regression: the stack in replay reproduces the recorded /middleway/state.
     add_rostest(test/regression_replay.test)
     # Lockstep: the same drive at unlimited speed twice, 10x and 1x gives identical summaries
-    # and recorded /middleway/state and /sim/truth. Under a constant posted limit: gps2vsl's
-    # feed fetch is HTTP on its own thread, the one exchange the lockstep does not wait for, so
-    # a limit that changes in the schedule can reach the stack a few cycles earlier or later
-    # (seen once in three runs through a drop at 40 s; see the package README).
+    # and recorded /middleway/state and /sim/truth, across two drops of the posted limit
+    # (70 -> 50 mph at 15.5 s, -> 30 at 24.15 s, 60 ms before a fetch): gps2vsl's feed fetches
+    # are in the lockstep (its `lockstep` parameter, the feed server's --clock request).
     add_test(NAME ${PROJECT_NAME}_determinism
              COMMAND ${CATKIN_ENV} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/determinism_check
-                     --factors 0,0,10,1 --duration 45 --
+                     --factors 0,0,10,1 --duration 30 --
                      --no-traffic --leader ${CMAKE_CURRENT_SOURCE_DIR}/test/scenarios/leader_steady.csv
-                     --schedule ${CMAKE_CURRENT_SOURCE_DIR}/test/scenarios/schedule_70.csv)
+                     --schedule ${CMAKE_CURRENT_SOURCE_DIR}/test/scenarios/schedule_drops_70_50_30.csv)
     set_tests_properties(${PROJECT_NAME}_determinism PROPERTIES TIMEOUT 400)
     # Every committed bag (bags/) still matches the message definitions it is replayed against.
     add_test(NAME bags_match_message_definitions

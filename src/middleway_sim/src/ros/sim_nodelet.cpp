@@ -13,12 +13,15 @@
 //      /middleway/state for SPEED, /car/cruise and /car/lead for PCM_CRUISE and DSU_CRUISE;
 //      publishFrames). The car's manager runs one worker thread in the simulator
 //      (launch/sim.launch), so the nodelets' callbacks run in the order of their inputs.
+// gps2vsl's feed fetches are in the lockstep too: with its `lockstep` parameter (sim.launch)
+// each fetch starts on a gps2vsl tick, asks the feed server for that tick's simulated time and
+// is applied before the tick's /vsl/state, which step 2 waits for.
 // Nothing in the loop waits on wall time but the optional pace (~time_factor, 0: as fast as
 // the stack allows) and a per-step guard (~step_timeout_s) that reports a stack that stopped
-// answering. The results then do not depend on the machine's speed or load: the residual is
-// gps2vsl's feed fetch, which runs on its own thread over HTTP (README.md, "Determinism").
+// answering. The results then do not depend on the machine's speed or load.
 //
-// Publishes  /clock, /sim/can/frames (can_to_ros/CanFrame), /gps/fix (nothing during GPS loss),
+// Publishes  /clock, /sim/can/frames (can_to_ros/CanFrame; corrupted SPEED frames too during
+//            bus_errors), /gps/fix (nothing during GPS loss),
 //            /sim/truth (middleway_sim/SimTruth)
 // Subscribes /car/can/tx (ACC_CONTROL), /middleway/state, /middleway/prevailing_speed, /vsl/state
 // Parameters (private): SimNodeConfig (sim_node_config.h); at the end ~summary (JSON) is
@@ -128,6 +131,11 @@ class SimNodelet : public nodelet::Nodelet {
     // Not set: the node runs at its own default, which sim_node_config.h takes from its struct.
     ros::param::get(sender_node + "/rate_hz", c.sender_rate_hz);
     ros::param::get(vsl_node + "/publish_rate_hz", c.vsl_rate_hz);
+    bool vsl_lockstep = false;
+    ros::param::get(vsl_node + "/lockstep", vsl_lockstep);
+    if (!vsl_lockstep)
+      NODELET_WARN("middleway_sim: %s/lockstep is not true: gps2vsl's feed fetches run on wall time, and a changed "
+                   "limit may arrive a cycle earlier or later from run to run", vsl_node.c_str());
     p.warnUnknown();
     if (!middleway::acceptOrFailStart(getName(), p, validate(c))) return;
     try {
@@ -184,6 +192,8 @@ class SimNodelet : public nodelet::Nodelet {
     bag_cv_.notify_one();
   }
   void writeBag() {
+    // The simulator's data logger (rosbag record's part on the car): budget counts it apart.
+    pthread_setname_np(pthread_self(), "middleway_sim");
     std::unique_lock<std::mutex> lock(bag_mutex_);
     while (true) {
       bag_cv_.wait(lock, [this] { return !bag_queue_.empty() || bag_closing_; });
@@ -475,6 +485,11 @@ class SimNodelet : public nodelet::Nodelet {
       // 3-4: the radar cycle, then the powertrain and GPS, each trigger answered in turn.
       publishFrames(out.frames, 1);
       publishFrames(out.frames, 0);
+      for (const auto& f : out.bus_error_frames) {  // bus_errors: nothing answers them, nothing to wait for
+        auto m = boost::make_shared<can_to_ros::CanFrame>(can_to_ros::toMsg(f));
+        m->header.stamp = stamp(f.stamp_s);
+        frames_pub_.publish(m);
+      }
       if (out.gps && out.gps->valid) publishFix(*out.gps);
       {
         std::lock_guard<std::mutex> lock(mutex_);
