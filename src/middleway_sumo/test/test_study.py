@@ -101,6 +101,19 @@ class Study(unittest.TestCase):
             self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
 
 
+class WholeCorridorStart(unittest.TestCase):
+    def test_the_whole_corridor_starts_from_a_free_flowing_morning(self):
+        # 06:30 of 2024-07-08: stations upstream measure more than the slowest drivers' desired
+        # speed (0.75 x 70 mph); SUMO refuses such a depart speed, and the run used to fail at t = 0.
+        with tempfile.TemporaryDirectory() as d:
+            r = study("--rds", RDS, "--start", "06:30", "--duration", "10", "--penetration", "0.1",
+                      "--style", "normal", "--seeds", "1", "--out", d, "--workers", "0")
+            self.assertEqual(r.returncode, 0, r.stderr[-2000:])
+            (row,) = rows(d)
+            self.assertEqual(row["error"], "")
+            self.assertGreater(float(row["mean_speed_mps"]), 0.0)
+
+
 class ResumeOlderTable(unittest.TestCase):
     def test_row_appended_under_the_existing_header(self):
         # A results.csv written before a column was added: the resumed run's values must stay

@@ -219,8 +219,17 @@ class HumanDriver:
     accel_mps2: float = 2.5            # chosen by RMSE among 1.5 and 2.5 (2024-07-08)
     decel_mps2: float = 3.0
     delta: float = 4.0                 # IDM acceleration exponent (fitted)
-    speed_factor: str = "normc(1.0,0.1,0.75,1.25)"
+    speed_factor_mean: float = 1.0     # desired speed = lane speed x speed factor, drawn per vehicle
+    speed_factor_dev: float = 0.1
+    speed_factor_min: float = 0.75     # the draw's cut-offs
+    speed_factor_max: float = 1.25
     lc_assertive: float = 3.0          # SUMO's lcAssertive (default 1): chosen by RMSE among 1 and 3
+
+    @property
+    def speed_factor(self):
+        """SUMO's speedFactor distribution of the vType."""
+        return "normc(%g,%g,%g,%g)" % (self.speed_factor_mean, self.speed_factor_dev, self.speed_factor_min,
+                                       self.speed_factor_max)
 
 
 FD_MIN_MPS = 10.0   # below: 30 s bins mix standing and moving traffic (stop-and-go), no equilibrium

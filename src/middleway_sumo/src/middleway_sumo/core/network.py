@@ -12,6 +12,7 @@ RAMP_LENGTH_M = 300.0
 ACCEL_LANE_M = 500.0   # chosen by the speed field's RMSE among 250 and 500 m (README)
 LANE_SPEED_MPS = 70 * C.MPS_PER_MPH   # the corridor's unrestricted limit (70 mph)
 RAMP_SPEED_MPS = 20.0
+CONTROLLED_SPEED_FACTOR = 1.0         # SUMO's own speed limit for the controlled vType; their laws set v
 MIN_INITIAL_SPACING_M = 10.0   # no initial vehicle closer than this to the one ahead (4.8 m long)
 
 
@@ -128,7 +129,7 @@ class Network:
                                          speedFactor=h.speed_factor, probability="%.6f" % (1.0 - penetration),
                                          color="0.7,0.7,0.7"),
                 '  <vType id="middleway_d" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
-                'emergencyDecel="9.0" speedFactor="1.0" probability="%.6f" color="0.6,0.2,0.8"/>' % penetration,
+                'emergencyDecel="9.0" speedFactor="%g" probability="%.6f" color="0.6,0.2,0.8"/>' % (CONTROLLED_SPEED_FACTOR, penetration),
                 '</vTypeDistribution>']
 
     def _initial_vehicles(self):
@@ -151,6 +152,8 @@ class Network:
                 continue
             dests = self._destinations(C.x_to_mm(self.x0 + xa))
             spacing = max(1.0 / k_per_m, MIN_INITIAL_SPACING_M)
+            lowest_desired_mps = min(self.human.speed_factor_min, CONTROLLED_SPEED_FACTOR) * LANE_SPEED_MPS
+            depart_speed = "desired" if v_mps >= lowest_desired_mps else "%.2f" % v_mps
             for i, ln in enumerate(lanes):
                 pos = spacing * (0.5 + i / float(C.LANES))  # lanes staggered
                 while pos < length - 5.0:
@@ -162,10 +165,13 @@ class Network:
                             did = d
                             break
                     # insertionChecks none: placed exactly as measured (SUMO would otherwise hold back
-                    # the vehicles closer than its own model's safe gap and insert them later)
+                    # the vehicles closer than its own model's safe gap and insert them later).
+                    # SUMO refuses a depart speed above the vehicle's own desired speed (lane speed x
+                    # its drawn speed factor): where the measured speed could exceed that (free flow),
+                    # a vehicle starts at its desired speed, in congestion at the measured one.
                     out.append('<trip %s/>' % _attrs(id="i_%d_%s_%d" % (k, did, n), type="mix", depart="0.00",
                                                      **{"from": eid}, to=did, departPos="%.1f" % pos,
-                                                     departLane=ln, departSpeed="%.2f" % v_mps,
+                                                     departLane=ln, departSpeed=depart_speed,
                                                      insertionChecks="none"))
                     n += 1
                     pos += spacing
