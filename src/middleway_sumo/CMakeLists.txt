@@ -7,7 +7,7 @@ find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
 
-catkin_install_python(PROGRAMS tools/study tools/station_fit tools/benchmark tools/plot_study tools/string_scenario
+catkin_install_python(PROGRAMS tools/study tools/station_fit tools/benchmark tools/plot_study tools/string_scenario tools/collisions
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # End-to-end tests on a short window (test/test_study.py; ~90 s on 2 cores). Not in the sanitizer

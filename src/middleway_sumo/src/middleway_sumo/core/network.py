@@ -49,6 +49,7 @@ class Network:
         self.main_edges = []
         self.station_edge = {}
         self.edge_x = {}   # main edge -> (x start, x end, first main lane)
+        self.exit_edge = {}   # main edge ending at an off-ramp -> that off-ramp's edge id
         prev, prev_x = None, None
         k = 0
         for j, (name, mm) in enumerate(points):
@@ -70,6 +71,8 @@ class Network:
                                                    speed="%.3f" % LANE_SPEED_MPS))
                 self.main_edges.append(eid)
                 self.edge_x[eid] = (prev_x, x, 0)
+                if name.startswith("off"):
+                    self.exit_edge[eid] = name
                 if prev.startswith("st") or prev == "start":
                     self.station_edge[float(prev[2:]) if prev != "start" else self.mm_hi] = eid
             if name.startswith("on"):

@@ -30,6 +30,14 @@ STATION_HALF_WIDTH_M = 50.0    # simulated station speed: vehicles within +-50 m
 MIN_GAP_M = 2.5                # the controlled vType's minGap (network.Network._vtypes, middleway_d)
 HEADWAY_MIN_SPEED_MPS = 1.0    # time headway only counted above this speed
 FOLLOWER_RANGE_M = 60.0        # "directly behind": SUMO's follower within this distance
+# Where a lane ends on a vehicle's route (an acceleration lane; the main edge before its own
+# off-ramp) the merge or exit is the driver's, not the ACC's: SUMO's own checks on (safe
+# speed to the leader and to the lane's end, accel/decel bounds), the fleet's command an
+# upper bound. With speed mode 0 there, a controlled vehicle that finds no gap drives on to
+# the lane's end and SUMO stops it dead there (32 -> 0 m/s within a step), which its
+# follower cannot avoid at the ACC's -3.5 m/s^2 (README "Collisions: who and why").
+SPEED_MODE_BARRIER = 0         # all of SUMO's checks off: the barrier keeps the gap
+SPEED_MODE_MERGE = 31          # all of SUMO's checks on
 LF_SAMPLE_EVERY = 50           # steps between two timings of the leader/follower searches
 # The cost timers: this process's CPU time, so the costs (and their ratio) do not count the
 # time other processes on a shared machine hold the core.
@@ -133,7 +141,7 @@ def subscribe_departed(traci, tc, fleet, vid, controlled, radar_seed):
     if controlled:
         traci.vehicle.subscribe(vid, vars_all + [tc.VAR_LEADER, tc.VAR_FOLLOWER],
                                 parameters={tc.VAR_LEADER: lead_max_range_m(), tc.VAR_FOLLOWER: FOLLOWER_RANGE_M})
-        traci.vehicle.setSpeedMode(vid, 0)   # SUMO's safety checks off: the barrier keeps the gap
+        traci.vehicle.setSpeedMode(vid, SPEED_MODE_BARRIER)
     else:
         traci.vehicle.subscribe(vid, vars_all)
     fleet.add(vid, traci.vehicle.getLength(vid), controlled, radar_seed)
@@ -178,6 +186,9 @@ def run(cfg: RunConfig, trace=None, progress=None):
             "ctrl_vehicle_steps": 0, "steps": 0, "ctrl_steps": 0, "fetched_vehicle_steps": 0,
             "lf_s": 0.0, "lf_samples": 0, "lf_sampled_vehicle_steps": 0}
     sample_every = int(round(SAMPLE_PERIOD_S / STEP_S))
+    accel_edges = {e for e, (_, _, lane0) in net.edge_x.items() if lane0 == 1}   # lane 0: acceleration lane
+    merging = set()      # controlled vehicles where a lane ends on their route (SPEED_MODE_MERGE)
+    dest = {}            # controlled vehicle -> the last edge of its route
     step = 0
     try:
         fleet = make_fleet(traci, tc, STYLES[cfg.style], "%s_%d" % (net.main_edges[0], C.LANES - 1))
@@ -198,11 +209,13 @@ def run(cfg: RunConfig, trace=None, progress=None):
                 ctl = traci.vehicle.getTypeID(vid).startswith("middleway")
                 if ctl:
                     controlled.add(vid)
+                    dest[vid] = traci.vehicle.getRoute(vid)[-1]
                 subscribe_departed(traci, tc, fleet, vid, ctl, zlib.crc32(("%d/%s" % (cfg.seed, vid)).encode()))
             arrived = traci.simulation.getArrivedIDList()
             for vid in arrived:
                 if vid in controlled:
                     controlled.discard(vid)
+                    dest.pop(vid, None)
                     fleet.remove(vid)
                 if vid in depart_t:
                     m.travel_times.append(t_sim - depart_t.pop(vid))
@@ -225,6 +238,7 @@ def run(cfg: RunConfig, trace=None, progress=None):
             set_speed = traci.vehicle.setSpeed
             for vid, v in zip(names, speeds):
                 set_speed(vid, v)
+            merging = _merge_modes(traci, fleet, state, names, accel_edges, net.exit_edge, dest, merging, tc)
             f3 = CLOCK()
             if controlled:
                 cost["fetch_s"] += f1 - f0
@@ -276,6 +290,25 @@ def run(cfg: RunConfig, trace=None, progress=None):
         row["_stations"] = {k: a[0] / a[1] for k, a in station_acc.items()}
         row["_t0"] = t0
     return row
+
+
+def _merge_modes(traci, fleet, state, names, accel_edges, exit_edge, dest, merging, tc):
+    """The speed mode of each controlled vehicle: SPEED_MODE_MERGE while on an acceleration lane
+    (lateral position beyond the main lanes) or on the main edge before its own off-ramp,
+    SPEED_MODE_BARRIER elsewhere. Returns the new set."""
+    now = set()
+    for vid in names:
+        s = state[vid]
+        road = s[tc.VAR_ROAD_ID]
+        if ((road in accel_edges and fleet.lane_of(s[tc.VAR_POSITION][1]) > C.LANES)
+                or (road in exit_edge and dest.get(vid) == exit_edge[road])):
+            now.add(vid)
+    for vid in now - merging:
+        traci.vehicle.setSpeedMode(vid, SPEED_MODE_MERGE)
+    for vid in merging - now:
+        if vid in state:
+            traci.vehicle.setSpeedMode(vid, SPEED_MODE_BARRIER)
+    return now
 
 
 def _reference(traci, tc, controlled, steps, block=50):
