@@ -148,3 +148,50 @@ class StringOfControlledVehicles(unittest.TestCase):
                 self.assertLess(abs(v - v_gr), 0.5, "member %d at t=%.1f: v %.2f" % (i + 1, t, v))
         # while the traffic was in range the front member ran above the limit (Middleway)
         self.assertGreater(max(r[2] for r in trace[0] if 10.0 <= r[0] <= 40.0), v_gr + 1.0)
+
+
+class MergeModes(unittest.TestCase):
+    """Where a lane ends on a controlled vehicle's route (acceleration lane; the main edge before
+    its own off-ramp) SUMO's checks are on (speed mode 31), elsewhere off (0); README
+    "Collisions: who and why". Cases by hand from that rule."""
+
+    def test_speed_mode_by_place(self):
+        from middleway_sumo.core import env
+        env.setup()
+        from libsumo import constants as tc
+        from middleway_sumo.core import simulation as S
+        modes = {}
+
+        class Vehicle:
+            @staticmethod
+            def setSpeedMode(vid, mode):
+                modes[vid] = mode
+
+        class Traci:
+            vehicle = Vehicle
+
+        class Fleet:   # lane 1 = leftmost at y = 0, 3.2 m lanes, as Fleet.laneOf
+            @staticmethod
+            def lane_of(y):
+                return 1 + int(round(-y / 3.2))
+
+        def at(road, lane):
+            return {tc.VAR_ROAD_ID: road, tc.VAR_POSITION: (100.0, -3.2 * (lane - 1))}
+
+        accel_edges = {"m1"}
+        exit_edge = {"m3": "off60.460"}
+        dest = {"merging": "m21", "main_lane": "m21", "exiting": "off60.460", "through": "m21"}
+        state = {"merging": at("m1", 5), "main_lane": at("m1", 4), "exiting": at("m3", 2), "through": at("m3", 4)}
+        names = list(state)
+        merging = S._merge_modes(Traci, Fleet, state, names, accel_edges, exit_edge, dest, set(), tc)
+        self.assertEqual(merging, {"merging", "exiting"})
+        self.assertEqual(modes, {"merging": S.SPEED_MODE_MERGE, "exiting": S.SPEED_MODE_MERGE})
+        self.assertEqual((S.SPEED_MODE_MERGE, S.SPEED_MODE_BARRIER), (31, 0))
+        # merged into the main lanes / past the exit edge: back to the barrier's mode 0;
+        # a vehicle gone from the subscription (arrived, removed) gets no call
+        state = {"merging": at("m1", 4), "exiting": at("m4", 1), "through": at("m3", 4)}
+        modes.clear()
+        merging = S._merge_modes(Traci, Fleet, state, list(state), accel_edges, exit_edge, dest,
+                                 merging | {"gone"}, tc)
+        self.assertEqual(merging, set())
+        self.assertEqual(modes, {"merging": S.SPEED_MODE_BARRIER, "exiting": S.SPEED_MODE_BARRIER})
