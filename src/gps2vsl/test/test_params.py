@@ -8,12 +8,12 @@ The ranges below are README.md's parameter table, written here by hand (not read
 import os
 import re
 import signal
-import socket
 import subprocess
 import tempfile
 import time
 
 import pytest
+from middleway_common.refusal import private_master
 
 NODE = os.environ["GPS2VSL_NODE"]
 NAME = "gps2vsl_probe"
@@ -40,27 +40,10 @@ RANGES = {
 }
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def master():
-    port = free_port()
-    logs = tempfile.mkdtemp(prefix="gps2vsl_params_")
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_LOG_DIR=logs)
-    proc = subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 30
-    while time.time() < deadline:
-        if subprocess.run(["rosparam", "list"], env=env, capture_output=True).returncode == 0:
-            break
-        time.sleep(0.2)
-    yield env
-    proc.terminate()
-    proc.wait(timeout=10)
+    with private_master() as env:
+        yield dict(env, ROS_LOG_DIR=tempfile.mkdtemp(prefix="gps2vsl_params_"))
 
 
 def set_params(env, params):
