@@ -4,26 +4,16 @@ and commands as the nodelet chain (estimator, selector, controller in one manage
 
 The nodelets take messages from several topics whose relative order on the wire is not fixed,
 and read ros::Time::now(); so that both sides see the same sequence, this node plays the
-bag's inputs in lockstep: /clock = the message's header stamp (never backwards), then the
-message, then it waits for the chain's output of that message (/middleway/prevailing_speed for
-a radar cycle, /middleway/state for an ego speed). Before each input a ping to ClockProbe, a
-nodelet in the chain's manager, must come back with the manager's ROS time equal to the
-published /clock: the new /clock has been taken in there (it travels on its own connection and
-is handled on roscpp's own thread), and every input written before the ping has been read into
-its reader's queue (one poll thread reads every connection), so an input never overtakes an
-earlier one on another topic. No wall-clock settle time decides anything: under load an input
-published 1 ms after a /clock was once handled at the old time (t=1059.02 on
-controller_scenario.bag, 3.02 s after the last /vsl/state: stale_vsl differed at the 3.0 s
-limit). Publishers are synchronous (queue_size None), so the wire order is the call order.
+bag's inputs in lockstep (middleway_common.lockstep: /clock = the message's header stamp, a
+barrier on ClockProbe in the chain's manager, the message, then the chain's output of it:
+/middleway/prevailing_speed for a radar cycle, /middleway/state for an ego speed).
 The same sequence goes through one MiddlewayPipeline. Every cycle state must agree:
 mode, command published, u and v_des within 1e-9, the stale flags, the forward-collision
 warning (fcw, the command's chime flag, and its reason) and hold-back (and its reason).
 (~bag: the bag.)
 """
-import io
 import math
 import sys
-import threading
 import time
 import unittest
 
@@ -33,14 +23,12 @@ import rostest
 from can_to_ros.msg import CruiseState, LeadVehicle, RadarTracks, VehicleState
 from gps2vsl.msg import VslState
 from middleway_controller.msg import MiddlewayState, PrevailingSpeed
+from middleway_common.lockstep import LockstepReplay
 from middleway_controller.pipeline import DriveMode, Pipeline, RadarTrack
-from rosgraph_msgs.msg import Clock
-from std_msgs.msg import Header
 
 TOL = 1e-9
 INPUTS = {"/car/state": VehicleState, "/car/cruise": CruiseState, "/car/lead": LeadVehicle,
           "/car/radar/tracks": RadarTracks, "/vsl/state": VslState}
-PROBE_TIMEOUT_S = 10.0  # a guard only: a probe that never answers fails the test
 # The committed bags keep the lead fresh and never close in on it, so neither hold-back nor the
 # forward-collision warning would happen in them and their comparison would be vacuous. Both
 # sides therefore get the bag with two edits (the same input stream to both): the lead
@@ -72,65 +60,24 @@ class PipelineEqualsNodelets(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("pipeline_equals_nodelets")
-        cls.cond = threading.Condition()
         cls.live_states, cls.live_pr, cls.watchdog_states = {}, set(), 0
 
         def on_state(m):
-            with cls.cond:
-                if math.isnan(m.pipeline_latency_s):
-                    cls.watchdog_states += 1
-                else:
-                    cls.live_states[m.header.stamp] = m
-                cls.cond.notify_all()
-
-        def on_pr(m):
-            with cls.cond:
-                cls.live_pr.add(m.header.stamp)
-                cls.cond.notify_all()
-        cls.pong = None
-
-        def on_pong(m):
-            with cls.cond:
-                cls.pong = (m.seq, m.stamp)
-                cls.cond.notify_all()
-        rospy.Subscriber("/middleway/state", MiddlewayState, on_state, queue_size=10000)
-        rospy.Subscriber("/middleway/prevailing_speed", PrevailingSpeed, on_pr, queue_size=10000)
-        rospy.Subscriber("/clock_probe/pong", Header, on_pong, queue_size=100, tcp_nodelay=True)
-        # queue_size None: publish() writes to the connection before it returns (rospy's queued
-        # publishers write from a thread per connection, in any order across topics).
-        clock = rospy.Publisher("/clock", Clock, queue_size=None, tcp_nodelay=True)
-        ping = rospy.Publisher("/clock_probe/ping", Header, queue_size=None, tcp_nodelay=True)
-        pubs = {t: rospy.Publisher(t, c, queue_size=None, tcp_nodelay=True) for t, c in INPUTS.items()}
-        deadline = time.time() + 60.0
-        while time.time() < deadline and (pubs["/car/state"].get_num_connections() < 2 or
-                                          min(p.get_num_connections() for p in pubs.values()) < 1 or
-                                          clock.get_num_connections() < 1 or ping.get_num_connections() < 1):
-            time.sleep(0.1)
-        time.sleep(1.0)
-        cls.probes, cls.probe_retries = 0, 0
-
-        def barrier(now):
-            """Returns once the manager's ROS time is `now` and every earlier input has been read."""
-            while True:
-                cls.probes += 1
-                seq = cls.probes
-                ping.publish(Header(seq=seq))
-                with cls.cond:
-                    if not cls.cond.wait_for(lambda: cls.pong is not None and cls.pong[0] == seq,
-                                             timeout=PROBE_TIMEOUT_S):
-                        raise AssertionError("ClockProbe did not answer within %.0f s" % PROBE_TIMEOUT_S)
-                    if now is None or cls.pong[1] >= now:
-                        return
-                cls.probe_retries += 1  # the /clock has not arrived yet: ask again
+            if math.isnan(m.pipeline_latency_s):
+                cls.watchdog_states += 1
+            else:
+                cls.live_states[m.header.stamp] = m
+        replay = cls.replay = LockstepReplay(INPUTS)
+        replay.watch("/middleway/state", MiddlewayState, on_state)
+        replay.watch("/middleway/prevailing_speed", PrevailingSpeed, lambda m: cls.live_pr.add(m.header.stamp))
+        replay.wait_for_subscribers()
 
         pipeline = Pipeline()
         cls.mine = {}
         cls.pipeline_watchdog_states = 0
-        cls.timeouts = 0
-        now = None
         t_first = None
         with rosbag.Bag(rospy.get_param("~bag")) as bag:
-            for topic, msg, _ in bag.read_messages(topics=list(INPUTS)):
+            for topic, msg, _ in bag.read_messages(topics=replay.topics):
                 stamp = msg.header.stamp
                 ts = stamp.to_sec()
                 t_first = ts if t_first is None else t_first
@@ -140,45 +87,31 @@ class PipelineEqualsNodelets(unittest.TestCase):
                     if CLOSE_LEAD_S[0] <= ts - t_first < CLOSE_LEAD_S[1]:
                         msg = LeadVehicle(header=msg.header, valid=True, distance_m=CLOSE_LEAD_GAP_M,
                                           rel_speed_mps=CLOSE_LEAD_REL_SPEED_MPS)
-                if now is None or stamp > now:
-                    now = stamp
-                    clock.publish(Clock(clock=now))
-                    if pipeline.watchdog(now.to_sec()) is not None:
-                        cls.pipeline_watchdog_states += 1
-                barrier(now)
-                if type(msg) is not INPUTS[topic]:
-                    # a bag written before a message gained constants: same wire layout, new class
-                    buf = io.BytesIO()
-                    msg.serialize(buf)
-                    msg = INPUTS[topic]().deserialize(buf.getvalue())
-                pubs[topic].publish(msg)
+                if replay.advance(stamp) and pipeline.watchdog(ts) is not None:
+                    cls.pipeline_watchdog_states += 1
+                replay.send(topic, msg)
+                now_s = replay.now.to_sec()
                 if topic == "/car/state":
                     s = pipeline.add_vehicle_state(ts, msg.speed_mps, DriveMode(msg.drive_mode if msg.drive_mode <= 2 else 0),
-                                                   now.to_sec())
+                                                   now_s)
                     if s is not None:
                         cls.mine[stamp] = s
-                        cls.wait(lambda: stamp in cls.live_states)
+                        replay.wait(lambda: stamp in cls.live_states)
                 elif topic == "/car/radar/tracks":
                     pipeline.add_radar_cycle(ts, tracks_of(msg))
-                    cls.wait(lambda: stamp in cls.live_pr)
+                    replay.wait(lambda: stamp in cls.live_pr)
                 elif topic == "/car/cruise":
                     pipeline.add_cruise(ts, msg.controls_allowed, msg.set_speed_mps)
                 elif topic == "/car/lead":
                     pipeline.add_lead(ts, msg.valid, msg.distance_m, msg.rel_speed_mps)
                 elif topic == "/vsl/state":
                     pipeline.add_vsl(ts, msg.valid, msg.in_corridor, msg.posted_limit_mps)
-        barrier(now)
+        replay.barrier()
         time.sleep(0.5)
-
-    @classmethod
-    def wait(cls, pred):
-        with cls.cond:
-            if not cls.cond.wait_for(pred, timeout=2.0):
-                cls.timeouts += 1
 
     def test_every_cycle_agrees(self):
         self.assertGreater(len(self.mine), 1000, "too few ego cycles in the bag")
-        self.assertEqual(self.timeouts, 0, "outputs of the nodelet chain that never came")
+        self.assertEqual(self.replay.timeouts, 0, "outputs of the nodelet chain that never came")
         self.assertEqual(set(self.mine), set(self.live_states), "cycles on one side only")
         bad = []
         for stamp, s in self.mine.items():
@@ -206,7 +139,7 @@ class PipelineEqualsNodelets(unittest.TestCase):
         print("pipeline vs nodelets: %d cycles, %d disagree, modes %s, hold_back %d cycles, fcw %d cycles, "
               "watchdog states live %d / pipeline %d; %d clock probes, %d of them repeated" % (
                   len(self.mine), len(bad), modes, hold_back, fcw, self.watchdog_states,
-                  self.pipeline_watchdog_states, self.probes, self.probe_retries), file=sys.stderr)
+                  self.pipeline_watchdog_states, self.replay.probes, self.replay.probe_retries), file=sys.stderr)
         self.assertEqual(bad[:10], [])
         self.assertGreater(len(modes), 2, "the bag should exercise several modes")
         # The edits above must have made both states happen (else their comparison is vacuous):

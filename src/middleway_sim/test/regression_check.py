@@ -3,10 +3,14 @@
 
 The bag (~bag) holds a simulated closed-loop drive: the controller's inputs (/car/state,
 /car/cruise, /car/lead, /car/radar/tracks, /vsl/state) and the /middleway/state the stack
-published live. The launch file replays the inputs into middleway_controller's launch file
-(the recorded state remapped away) and this node compares the new /middleway/state with the
-recorded one, message by message (same header.stamp: every cycle is stamped with the
-VehicleState that triggered it). Tolerances (params):
+published live. This node replays the inputs, in lockstep (middleway_common.lockstep: /clock
+= each input's stamp, a barrier on ClockProbe in the chain's manager, the input, then its
+output), into middleway_controller's launch file, and compares the new /middleway/state with
+the recorded one, message by message (same header.stamp: every cycle is stamped with the
+VehicleState that triggered it). The lockstep makes the outcome independent of the machine's
+load: paced by the wall clock (rosbag play), a loaded CI machine's chain once ran its ROS
+time ahead of the inputs it had read, its watchdog found the ego speed stale and restarted
+the controller, and v_ramp then broke the law's ramp by 2.27 m/s. Tolerances (params):
   ~min_matched_share   0.90  recorded cycles that the replay reproduced (same stamp)
   ~min_same_input_cycles 500 reproduced cycles with the recorded inputs (see matched()); the
                              mode, command and v_pr comparisons below are over these
@@ -28,7 +32,10 @@ import unittest
 import rosbag
 import rospy
 import rostest
-from middleway_controller.msg import MiddlewayState
+from can_to_ros.msg import CruiseState, LeadVehicle, RadarTracks, VehicleState
+from gps2vsl.msg import VslState
+from middleway_common.lockstep import LockstepReplay
+from middleway_controller.msg import MiddlewayState, PrevailingSpeed
 
 
 # The laws, written here independently of middleway_controller (its code is what is under
@@ -47,6 +54,8 @@ MODE_VSL, MODE_MIDDLEWAY, MODE_CBF = 2, 3, 4
 SAME_INPUTS = ("engaged", "v_pr_valid", "num_observations", "vsl_valid", "lead_valid", "stale_ego", "stale_cruise",
                "stale_radar", "stale_vsl", "stale_lead")
 EXACT = 1e-6
+INPUTS = {"/car/state": VehicleState, "/car/cruise": CruiseState, "/car/lead": LeadVehicle,
+          "/car/radar/tracks": RadarTracks, "/vsl/state": VslState}
 
 
 def same_inputs(r, l):
@@ -149,28 +158,26 @@ class Regression(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("regression_check", anonymous=True)
-        cls.live = {}
-        cls.last_wall = time.time()
-
-        def on_state(m):
-            cls.live[round(m.header.stamp.to_sec(), 6)] = m
-            cls.last_wall = time.time()
-        rospy.Subscriber("/middleway/state", MiddlewayState, on_state, queue_size=5000)
+        cls.live, cls.live_pr = {}, set()
+        replay = cls.replay = LockstepReplay(INPUTS)
+        replay.watch("/middleway/state", MiddlewayState,
+                     lambda m: cls.live.__setitem__(round(m.header.stamp.to_sec(), 6), m))
+        replay.watch("/middleway/prevailing_speed", PrevailingSpeed, lambda m: cls.live_pr.add(m.header.stamp))
+        replay.wait_for_subscribers()
         cls.recorded = {}
         with rosbag.Bag(rospy.get_param("~bag")) as bag:
             for _, m, _ in bag.read_messages(topics=["/middleway/state"]):
                 cls.recorded[round(m.header.stamp.to_sec(), 6)] = m
             cls.inputs = Inputs(bag)
-        start = time.time()
-        timeout = rospy.get_param("~timeout_s", 150.0)
-        last_stamp = max(cls.recorded) if cls.recorded else 0
-        while time.time() - start < timeout and not rospy.is_shutdown():
-            if cls.live and max(cls.live) >= last_stamp - 0.05:
-                break
-            if cls.live and time.time() - cls.last_wall > 10.0:
-                break  # the player finished
-            time.sleep(0.2)
-        time.sleep(1.0)
+            for topic, msg, _ in bag.read_messages(topics=replay.topics):
+                replay.send(topic, msg)
+                key, stamp = round(msg.header.stamp.to_sec(), 6), msg.header.stamp
+                if topic == "/car/state":
+                    replay.wait(lambda: key in cls.live)
+                elif topic == "/car/radar/tracks":
+                    replay.wait(lambda: stamp in cls.live_pr)
+        replay.barrier()
+        time.sleep(0.5)
         m = [(r, cls.live[k]) for k, r in cls.recorded.items() if k in cls.live]
         reproduced = len(m)
         m = [(r, l) for r, l in m if same_inputs(r, l)]
@@ -185,14 +192,15 @@ class Regression(unittest.TestCase):
 
     def matched(self):
         """Cycles whose inputs the replay delivered as in the recording: the same validity and
-        staleness flags, the same number of radar observations and the same lead measurement. On a loaded machine the
-        wall-clock-paced replay delivers some inputs late or drops them (measured: 837 of 4444
-        cycles identical at load average 10 on 2 cores, all 4444 on a quiet one); those cycles
-        say nothing about the laws, which check_laws covers on every cycle anyway."""
+        staleness flags, the same number of radar observations and the same lead measurement. The
+        lockstep replay delivers the inputs in the bag's order, which is the recorder's, not
+        necessarily the order in which the live chain read them; a cycle whose inputs came in a
+        different order says nothing about the laws, which check_laws covers on every cycle anyway."""
         return [(r, l) for r, l in self.reproduced() if same_inputs(r, l)]
 
     def test_recorded_cycles_are_reproduced(self):
         self.assertGreater(len(self.recorded), 1000, "the bag holds too few /middleway/state")
+        self.assertEqual(self.replay.timeouts, 0, "inputs whose output never came")
         share = len(self.reproduced()) / len(self.recorded)
         self.assertGreaterEqual(share, rospy.get_param("~min_matched_share", 0.90),
                                 f"{len(self.reproduced())} of {len(self.recorded)} cycles reproduced")
