@@ -146,3 +146,46 @@ TEST(Fleet, MetricsOfTheControlledVehicles) {
   EXPECT_DOUBLE_EQ(m.min_headway_s, 0.9);
   EXPECT_EQ(m.hard_brakes_behind, 1u);
 }
+
+TEST(Fleet, DriverTakesOverOnceTheWarningHasLastedTheReactionTime) {
+  // A stopped lead 10 m ahead (SUMO's gap) of the ego at 25 m/s: full ACC braking (3.5 m/s^2)
+  // needs 25^2 / 7 = 89 m, so a contact is predicted and the warning comes on. The driver has
+  // taken over from driver_reaction_s (here 0.5 s = 5 steps) after the warning came on, while it
+  // stays on; the vehicle's speeds are held, so the warning does not go off in this run.
+  FleetConfig cfg;
+  cfg.driver_reaction_s = 0.5;
+  Fleet f{cfg};
+  const int ego = f.addVehicle(4.6, true, 5);
+  const int lead = f.addVehicle(4.8, false, 0);
+  f.setGantries({50.0});
+  std::vector<bool> fcw, driver;
+  for (int k = 0; k < 30; ++k) {
+    std::vector<FleetTrafficVehicle> traffic{veh(ego, 100.0, 2, 25.0), veh(lead, 100.0 + 10.0 + 2.5 + 4.8, 2, 0.0)};
+    FleetControlledInput c;
+    c.traffic_index = 0;
+    c.leader_valid = true;
+    c.leader_index = 1;
+    c.leader_gap_m = 10.0;
+    const auto cmds = f.step(0.1 * k, traffic, {c}, {24.0}, true);
+    fcw.push_back(cmds.at(0).state->fcw);
+    driver.push_back(cmds.at(0).driver);
+  }
+  const auto on = std::find(fcw.begin(), fcw.end(), true);
+  ASSERT_NE(on, fcw.end()) << "no warning: the scenario does not test the takeover";
+  const int k_on = int(on - fcw.begin());
+  ASSERT_LE(k_on, 20);
+  for (int k = 0; k < 30; ++k) {
+    ASSERT_EQ(bool(fcw[k]), k >= k_on) << "step " << k;
+    EXPECT_EQ(bool(driver[k]), k >= k_on + 5) << "step " << k << ", warning from step " << k_on;
+  }
+  EXPECT_EQ(f.metrics().driver_takeovers, 1u);
+  EXPECT_EQ(f.metrics().driver_steps, std::uint64_t(30 - k_on - 5));
+}
+
+TEST(Fleet, RefusesABadDriverReactionTime) {
+  for (const double bad : {std::nan(""), -0.1, 11.0, double(INFINITY)}) {
+    FleetConfig cfg;
+    cfg.driver_reaction_s = bad;
+    EXPECT_THROW(Fleet{cfg}, std::invalid_argument) << bad;
+  }
+}

@@ -14,6 +14,9 @@ Fleet::Fleet(const FleetConfig& config) : config_(config) {
   if (!check.ok()) throw std::invalid_argument("invalid pipeline config: " + check.message());
   if (!(config.sim_lane_width_m > 0.0) || !std::isfinite(config.leftmost_lane_y_m))
     throw std::invalid_argument("fleet: the simulator's lane width must be > 0 and its leftmost lane finite");
+  if (!(config.driver_reaction_s >= 0.0 && config.driver_reaction_s <= 10.0))
+    throw std::invalid_argument("fleet: driver_reaction_s must be in [0, 10] s, got " +
+                                std::to_string(config.driver_reaction_s));
 }
 
 int Fleet::addVehicle(double length_m, bool controlled, unsigned radar_seed) {
@@ -25,7 +28,7 @@ int Fleet::addVehicle(double length_m, bool controlled, unsigned radar_seed) {
     RadarParams rp = config_.radar;
     rp.seed = radar_seed;
     controlled_.resize(known_.size());
-    controlled_[id].reset(new Controlled{mc::MiddlewayPipeline(config_.pipeline), RadarModel(rp), false});
+    controlled_[id].reset(new Controlled{mc::MiddlewayPipeline(config_.pipeline), RadarModel(rp)});
   }
   return id;
 }
@@ -140,14 +143,22 @@ std::vector<Fleet::Command> Fleet::step(double stamp_s, const std::vector<FleetT
     std::optional<mc::PipelineState> st = p.addVehicleState(stamp_s, ego.speed_mps, config_.drive_mode);
     if (!st) throw std::runtime_error("fleet: non-finite ego speed of a controlled vehicle");
     const double u = st->command_published ? st->u_mps2 : 0.0;
-    out.push_back({ego.id, std::max(0.0, ego.speed_mps + u * config_.step_s), std::nullopt});
+    FleetMetrics& m = metrics_;
+    if (st->fcw && !cv.fcw_on) {
+      ++m.fcw_events;
+      cv.fcw_since_s = stamp_s;
+    }
+    cv.fcw_on = st->fcw;
+    // 1e-9: the reaction time counted in whole steps, not lost to the stamps' rounding
+    const bool driver = cv.fcw_on && stamp_s - cv.fcw_since_s >= config_.driver_reaction_s - 1e-9;
+    if (driver && !cv.driver) ++m.driver_takeovers;
+    cv.driver = driver;
+    if (driver) ++m.driver_steps;
+    out.push_back({ego.id, std::max(0.0, ego.speed_mps + u * config_.step_s), std::nullopt, driver});
 
     // the controlled vehicles' metrics of this step
-    FleetMetrics& m = metrics_;
     ++m.ctrl_steps;
     ++m.mode_steps.at(std::size_t(st->mode));
-    if (st->fcw && !cv.fcw_on) ++m.fcw_events;
-    cv.fcw_on = st->fcw;
     if (vsl_ok) {
       const double v = ego.speed_mps, tol = config_.paper_rule_tol_mps;
       if (v < limit - tol) {

@@ -122,9 +122,11 @@ class PyFleet {
     }
     const auto cmds = fleet_.step(stamp_s, traffic_, controlled_, limits_mps, keep_states);
     py::list names, speeds, states;
+    drivers_ = py::list();
     for (const auto& c : cmds) {
       names.append(py_names_[c.id]);
       speeds.append(c.speed_mps);
+      if (c.driver) drivers_.append(py_names_[c.id]);
       if (keep_states) states.append(py::cast(*c.state));
     }
     py::object st = keep_states ? py::object(states) : py::object(py::none());
@@ -137,6 +139,7 @@ class PyFleet {
   }
 
   ms::Fleet fleet_;
+  py::list drivers_;  // the last step's controlled vehicles that their driver has taken over
 
  private:
   // A subscription's (id, distance) of the leader/follower; "" (or None) means none.
@@ -193,7 +196,7 @@ PYBIND11_MODULE(fleet, m) {
       .def(py::init([](int drive_mode, double set_speed_mps, double step_s, double radar_period_s,
                        double sim_lane_width_m, double leftmost_lane_y_m, double min_gap_m,
                        double paper_rule_tol_mps, double hard_brake_mps2, double headway_min_speed_mps,
-                       py::dict var_ids, py::object speed_of, std::string visible_roads,
+                       double driver_reaction_s, py::dict var_ids, py::object speed_of, std::string visible_roads,
                        std::string sampled_roads) {
              ms::FleetConfig c;
              if (drive_mode < 0 || drive_mode > 2) throw py::value_error("drive_mode must be 0, 1 or 2");
@@ -207,6 +210,7 @@ PYBIND11_MODULE(fleet, m) {
              c.paper_rule_tol_mps = paper_rule_tol_mps;
              c.hard_brake_mps2 = hard_brake_mps2;
              c.headway_min_speed_mps = headway_min_speed_mps;
+             c.driver_reaction_s = driver_reaction_s;
              VarIds v{var_ids["position"].cast<int>(), var_ids["speed"].cast<int>(),
                       var_ids["acceleration"].cast<int>(), var_ids["road_id"].cast<int>(),
                       var_ids["leader"].cast<int>(), var_ids["follower"].cast<int>()};
@@ -219,7 +223,7 @@ PYBIND11_MODULE(fleet, m) {
            py::arg("drive_mode"), py::arg("set_speed_mps"), py::arg("step_s"), py::arg("radar_period_s"),
            py::arg("sim_lane_width_m"), py::arg("leftmost_lane_y_m"), py::arg("min_gap_m"),
            py::arg("paper_rule_tol_mps"), py::arg("hard_brake_mps2"), py::arg("headway_min_speed_mps"),
-           py::arg("var_ids"), py::arg("speed_of"), py::arg("visible_roads"), py::arg("sampled_roads"),
+           py::arg("driver_reaction_s"), py::arg("var_ids"), py::arg("speed_of"), py::arg("visible_roads"), py::arg("sampled_roads"),
            "visible_roads: first characters of the road ids whose vehicles the radar sees; "
            "sampled_roads: those of the roads sampled for the all-vehicle metrics")
       .def("add", &PyFleet::add, py::arg("name"), py::arg("length_m"), py::arg("controlled"), py::arg("seed") = 0u,
@@ -230,6 +234,9 @@ PYBIND11_MODULE(fleet, m) {
       .def("step", &PyFleet::step, py::arg("stamp_s"), py::arg("state"), py::arg("limits_mps"),
            py::arg("keep_states") = false, py::arg("sample") = false,
            "one step: (names, next speeds, states or None, x or None, v or None)")
+      .def_property_readonly("drivers", [](const PyFleet& f) { return f.drivers_; },
+                             "the last step's controlled vehicles whose driver has taken over (the warning on "
+                             "for driver_reaction_s): the simulator's own driver model drives them")
       .def_property_readonly("metrics", [](const PyFleet& f) {
         const ms::FleetMetrics& m = f.fleet_.metrics();
         py::dict d;
@@ -243,6 +250,8 @@ PYBIND11_MODULE(fleet, m) {
         d["min_headway_s"] = m.min_headway_s;
         d["fcw_events"] = m.fcw_events;
         d["hard_brakes_behind"] = m.hard_brakes_behind;
+        d["driver_takeovers"] = m.driver_takeovers;
+        d["driver_steps"] = m.driver_steps;
         return d;
       });
 }

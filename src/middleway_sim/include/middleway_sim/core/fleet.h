@@ -34,6 +34,11 @@ struct FleetConfig {
   double paper_rule_tol_mps = 0.5;    // |v - v_vsl| <= tol: "at" the limit
   double hard_brake_mps2 = -3.0;
   double headway_min_speed_mps = 1.0; // time headway only above this speed
+  // The driver supervises the ACC (the deployment's safety concept): once the forward-collision
+  // warning (the car's chime) has been on this long, the driver has taken over and brakes as
+  // the traffic simulator's own driver model would, until the warning goes off. ASSUMED: a
+  // brake reaction time to an alert on the order of 1 s.
+  double driver_reaction_s = 1.0;
 };
 
 // One vehicle of the simulator in one step (front bumper position x along the road).
@@ -61,6 +66,8 @@ struct FleetMetrics {
   double min_headway_s = std::numeric_limits<double>::infinity();
   std::uint64_t fcw_events = 0;       // off-to-on edges of a vehicle's warning
   std::uint64_t hard_brakes_behind = 0;  // human follower steps below hard_brake_mps2
+  std::uint64_t driver_takeovers = 0;    // off-to-on edges of a vehicle's takeover
+  std::uint64_t driver_steps = 0;        // controlled vehicle-steps driven by the driver
 };
 
 class Fleet {
@@ -77,6 +84,7 @@ class Fleet {
     int id;
     double speed_mps;  // the next step's speed: max(0, v + u dt), u = 0 when no command
     std::optional<middleway_controller::PipelineState> state;
+    bool driver = false;  // the driver has taken over (driver_reaction_s): speed_mps is the ACC's, unused
   };
   // One step at stamp_s: traffic = every vehicle in the simulator now, controlled = the
   // controlled ones among them; limits_mps[g] = gantry g's posted limit (NaN: none).
@@ -100,6 +108,8 @@ class Fleet {
     middleway_controller::MiddlewayPipeline pipeline;
     RadarModel radar;
     bool fcw_on = false;
+    double fcw_since_s = 0.0;  // when the warning came on (valid while fcw_on)
+    bool driver = false;
   };
   FleetConfig config_;
   std::vector<Known> known_;

@@ -38,6 +38,12 @@ FOLLOWER_RANGE_M = 60.0        # "directly behind": SUMO's follower within this 
 # follower cannot avoid at the ACC's -3.5 m/s^2 (README "Collisions: who and why").
 SPEED_MODE_BARRIER = 0         # all of SUMO's checks off: the barrier keeps the gap
 SPEED_MODE_MERGE = 31          # all of SUMO's checks on
+# The driver supervises the ACC: once the forward-collision warning has been on this long, the
+# driver takes over (middleway_sim's FleetConfig::driver_reaction_s) and SUMO's own driver model
+# drives the car (its car following, braking up to emergencyDecel) until the warning goes off.
+# ASSUMED: a brake reaction time to an alert on the order of 1 s. Without it, humans cutting in
+# with lcAssertive 3 in front of a controlled car leave gaps no ACC braking (-3.5 m/s^2) closes.
+DRIVER_REACTION_S = 1.0
 LF_SAMPLE_EVERY = 50           # steps between two timings of the leader/follower searches
 # The cost timers: this process's CPU time, so the costs (and their ratio) do not count the
 # time other processes on a shared machine hold the core.
@@ -125,7 +131,7 @@ def make_fleet(traci, tc, drive_mode, leftmost_lane_id, visible_roads="m:", samp
     return Fleet(drive_mode=drive_mode, set_speed_mps=SET_SPEED_MPS, step_s=STEP_S, radar_period_s=RADAR_PERIOD_S,
                  sim_lane_width_m=traci.lane.getWidth(leftmost_lane_id), leftmost_lane_y_m=shape[0][1],
                  min_gap_m=MIN_GAP_M, paper_rule_tol_mps=PAPER_RULE_TOL_MPS, hard_brake_mps2=HARD_BRAKE_MPS2,
-                 headway_min_speed_mps=HEADWAY_MIN_SPEED_MPS,
+                 headway_min_speed_mps=HEADWAY_MIN_SPEED_MPS, driver_reaction_s=DRIVER_REACTION_S,
                  var_ids={"position": tc.VAR_POSITION, "speed": tc.VAR_SPEED, "acceleration": tc.VAR_ACCELERATION,
                           "road_id": tc.VAR_ROAD_ID, "leader": tc.VAR_LEADER, "follower": tc.VAR_FOLLOWER},
                  speed_of=traci.vehicle.getSpeed, visible_roads=visible_roads, sampled_roads=sampled_roads)
@@ -236,9 +242,10 @@ def run(cfg: RunConfig, trace=None, progress=None):
             names, speeds, states, xs, vs = fleet.step(stamp, state, lim, trace is not None, sample)
             f2 = CLOCK()
             set_speed = traci.vehicle.setSpeed
+            drivers = set(fleet.drivers)
             for vid, v in zip(names, speeds):
-                set_speed(vid, v)
-            merging = _merge_modes(traci, fleet, state, names, accel_edges, net.exit_edge, dest, merging, tc)
+                set_speed(vid, -1.0 if vid in drivers else v)   # -1: SUMO's own driver model
+            merging = _merge_modes(traci, fleet, state, names, accel_edges, net.exit_edge, dest, merging, tc, drivers)
             f3 = CLOCK()
             if controlled:
                 cost["fetch_s"] += f1 - f0
@@ -292,11 +299,11 @@ def run(cfg: RunConfig, trace=None, progress=None):
     return row
 
 
-def _merge_modes(traci, fleet, state, names, accel_edges, exit_edge, dest, merging, tc):
+def _merge_modes(traci, fleet, state, names, accel_edges, exit_edge, dest, merging, tc, drivers=()):
     """The speed mode of each controlled vehicle: SPEED_MODE_MERGE while on an acceleration lane
-    (lateral position beyond the main lanes) or on the main edge before its own off-ramp,
-    SPEED_MODE_BARRIER elsewhere. Returns the new set."""
-    now = set()
+    (lateral position beyond the main lanes), on the main edge before its own off-ramp or taken
+    over by its driver (drivers), SPEED_MODE_BARRIER elsewhere. Returns the new set."""
+    now = set(drivers)
     for vid in names:
         s = state[vid]
         road = s[tc.VAR_ROAD_ID]
@@ -406,6 +413,8 @@ def _row(cfg, rds, m, dur, x_end):
         "collisions": m.collisions,
         "teleports": m.teleports,
         "fcw_events": c["fcw_events"],
+        "driver_takeovers": c["driver_takeovers"],
+        "driver_share": c["driver_steps"] / ctrl_steps if ctrl_steps else nan,
         "hard_brakes_behind_controlled": c["hard_brakes_behind"],
         "speed_std_mps": _std(*total),
         "speed_std_upstream_mps": sum(up) / len(up) if up else nan,
