@@ -170,10 +170,9 @@ class CanReceiverNodelet : public nodelet::Nodelet {
 
   void handle(const Frame& f) {
     advanceClock(f.stamp_s, true);
-    receiveFrame(f, assembler_, mutex_, cfg_.ids, out_);
-    std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time now = ros::Time::now();
-    activity_->onFrame(now.isZero() ? f.stamp_s : now.toSec());  // zero: on sim time before the first /clock
+    const double now_s = now.isZero() ? f.stamp_s : now.toSec();  // zero: on sim time before the first /clock
+    receiveFrame(f, assembler_, mutex_, cfg_.ids, out_, [&] { activity_->onFrame(now_s); });
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {

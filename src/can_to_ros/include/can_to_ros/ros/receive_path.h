@@ -20,15 +20,21 @@
 
 namespace can_to_ros {
 
-// `assembler_mutex` guards the assembler against the diagnostics thread reading its counters.
+struct NothingUnderLock {
+  void operator()() const {}
+};
+
+// `assembler_mutex` guards the assembler (and what on_locked touches) against the diagnostics
+// thread; on_locked runs in the same locked section as the frame, so a frame takes the lock once.
 // Returns the topics (bits of dbc::topics) that got a new message.
-template <class Out>
+template <class Out, class OnLocked = NothingUnderLock>
 uint32_t receiveFrame(const Frame& f, VehicleStateAssembler& assembler, std::mutex& assembler_mutex,
-                      const ReceiveFrameIds& ids, Out& out) {
+                      const ReceiveFrameIds& ids, Out& out, OnLocked&& on_locked = OnLocked{}) {
   uint32_t publish;
   {
     std::lock_guard<std::mutex> lock(assembler_mutex);
     publish = assembler.onFrame(f);
+    on_locked();
   }
   // Every frame is on car/can/rx for recording, but building and serializing ~10k msgs/s costs
   // a few % of a core: skip it while nobody (rosbag, a tool) listens.
