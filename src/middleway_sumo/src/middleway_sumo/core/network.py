@@ -14,6 +14,11 @@ LANE_SPEED_MPS = 70 * C.MPS_PER_MPH   # the corridor's unrestricted limit (70 mp
 RAMP_SPEED_MPS = 20.0
 CONTROLLED_SPEED_FACTOR = 1.0         # SUMO's own speed limit for the controlled vType; their laws set v
 MIN_INITIAL_SPACING_M = 10.0   # no initial vehicle closer than this to the one ahead (4.8 m long)
+# A human driver decides (accelerates, changes lanes) every HUMAN_ACTION_STEP_S, a reaction
+# interval; positions still advance every simulation step. SUMO's own decision logic is most of
+# its step cost: 0.5 s instead of every 0.1 s step makes SUMO alone 2.4x faster on the whole
+# corridor (README). The controlled vehicles keep SUMO's default, the step: their pipeline runs at 10 Hz.
+HUMAN_ACTION_STEP_S = 0.5
 
 
 def _attrs(**kw):
@@ -128,7 +133,7 @@ class Network:
                 '  <vType %s/>' % _attrs(id="human_d", vClass="passenger", carFollowModel="IDM", accel=h.accel_mps2,
                                          decel=h.decel_mps2, emergencyDecel="9.0", tau="%.3f" % h.tau_s,
                                          minGap="%.2f" % h.min_gap_m, length=h.length_m, delta="%.3f" % h.delta,
-                                         lcAssertive=h.lc_assertive,
+                                         lcAssertive=h.lc_assertive, actionStepLength=HUMAN_ACTION_STEP_S,
                                          speedFactor=h.speed_factor, probability="%.6f" % (1.0 - penetration),
                                          color="0.7,0.7,0.7"),
                 '  <vType id="middleway_d" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
