@@ -223,7 +223,7 @@ PYBIND11_MODULE(fleet, m) {
            py::arg("drive_mode"), py::arg("set_speed_mps"), py::arg("step_s"), py::arg("radar_period_s"),
            py::arg("sim_lane_width_m"), py::arg("leftmost_lane_y_m"), py::arg("min_gap_m"),
            py::arg("paper_rule_tol_mps"), py::arg("hard_brake_mps2"), py::arg("headway_min_speed_mps"),
-           py::arg("driver_reaction_s"), py::arg("var_ids"), py::arg("speed_of"), py::arg("visible_roads"), py::arg("sampled_roads"),
+           py::arg("driver_reaction_s") = ms::FleetConfig{}.driver_reaction_s, py::arg("var_ids"), py::arg("speed_of"), py::arg("visible_roads"), py::arg("sampled_roads"),
            "visible_roads: first characters of the road ids whose vehicles the radar sees; "
            "sampled_roads: those of the roads sampled for the all-vehicle metrics")
       .def("add", &PyFleet::add, py::arg("name"), py::arg("length_m"), py::arg("controlled"), py::arg("seed") = 0u,

@@ -38,12 +38,12 @@ FOLLOWER_RANGE_M = 60.0        # "directly behind": SUMO's follower within this 
 # follower cannot avoid at the ACC's -3.5 m/s^2 (README "Collisions: who and why").
 SPEED_MODE_BARRIER = 0         # all of SUMO's checks off: the barrier keeps the gap
 SPEED_MODE_MERGE = 31          # all of SUMO's checks on
-# The driver supervises the ACC: once the forward-collision warning has been on this long, the
-# driver takes over (middleway_sim's FleetConfig::driver_reaction_s) and SUMO's own driver model
-# drives the car (its car following, braking up to emergencyDecel) until the warning goes off.
-# ASSUMED: a brake reaction time to an alert on the order of 1 s. Without it, humans cutting in
-# with lcAssertive 3 in front of a controlled car leave gaps no ACC braking (-3.5 m/s^2) closes.
-DRIVER_REACTION_S = 1.0
+# The driver supervises the ACC: once the forward-collision warning has been on for
+# middleway_sim's FleetConfig::driver_reaction_s (1.0 s, defined there, ASSUMED: a brake
+# reaction time to an alert on the order of 1 s), the fleet reports the car in fleet.drivers and
+# SUMO's own driver model drives it (its car following, braking up to emergencyDecel) until the
+# warning goes off. Without it, humans cutting in with lcAssertive 3 in front of a controlled
+# car leave gaps no ACC braking (-3.5 m/s^2) closes.
 LF_SAMPLE_EVERY = 50           # steps between two timings of the leader/follower searches
 # The cost timers: this process's CPU time, so the costs (and their ratio) do not count the
 # time other processes on a shared machine hold the core.
@@ -131,7 +131,7 @@ def make_fleet(traci, tc, drive_mode, leftmost_lane_id, visible_roads="m:", samp
     return Fleet(drive_mode=drive_mode, set_speed_mps=SET_SPEED_MPS, step_s=STEP_S, radar_period_s=RADAR_PERIOD_S,
                  sim_lane_width_m=traci.lane.getWidth(leftmost_lane_id), leftmost_lane_y_m=shape[0][1],
                  min_gap_m=MIN_GAP_M, paper_rule_tol_mps=PAPER_RULE_TOL_MPS, hard_brake_mps2=HARD_BRAKE_MPS2,
-                 headway_min_speed_mps=HEADWAY_MIN_SPEED_MPS, driver_reaction_s=DRIVER_REACTION_S,
+                 headway_min_speed_mps=HEADWAY_MIN_SPEED_MPS,
                  var_ids={"position": tc.VAR_POSITION, "speed": tc.VAR_SPEED, "acceleration": tc.VAR_ACCELERATION,
                           "road_id": tc.VAR_ROAD_ID, "leader": tc.VAR_LEADER, "follower": tc.VAR_FOLLOWER},
                  speed_of=traci.vehicle.getSpeed, visible_roads=visible_roads, sampled_roads=sampled_roads)
