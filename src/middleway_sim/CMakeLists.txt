@@ -21,7 +21,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_radar ${PROJECT_NAME}_fleet
   CATKIN_DEPENDS can_to_ros gps2vsl message_runtime middleway_common middleway_controller std_msgs)
 
 if(MW_SANITIZE)
@@ -34,6 +34,11 @@ include_directories(SYSTEM ${GeographicLib_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
 
 # ROS-free core: dynamics, I-24 geometry, RDS field, traffic, radar, VSL schedule, driver,
 # lockstep arithmetic, the node's configuration and data loading.
+# The RAV4 radar model alone (no GPS, CAN or feed code, so no libcurl), for the core and the fleet.
+add_library(${PROJECT_NAME}_radar src/core/radar_model.cpp)
+target_compile_options(${PROJECT_NAME}_radar PRIVATE -Wall -Wextra)
+target_link_options(${PROJECT_NAME}_radar PRIVATE -Wl,--no-undefined)
+
 add_library(${PROJECT_NAME}_core
   src/core/can_emitter.cpp
   src/core/csv.cpp
@@ -41,20 +46,22 @@ add_library(${PROJECT_NAME}_core
   src/core/leader_profile.cpp
   src/core/lockstep.cpp
   src/core/longitudinal_dynamics.cpp
-  src/core/radar_model.cpp
   src/core/rds_speed_field.cpp
   src/core/sim_node_config.cpp
   src/core/simulation.cpp
   src/core/traffic.cpp
   src/core/vsl_schedule.cpp)
-target_link_libraries(${PROJECT_NAME}_core PUBLIC ${GeographicLib_LIBRARIES} ${MW_SIM_CORE_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${PROJECT_NAME}_radar ${GeographicLib_LIBRARIES} ${MW_SIM_CORE_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 
 # Many controlled vehicles in a traffic simulator (middleway_sumo): the radar model and the
-# controller's MiddlewayPipeline per vehicle, one call per step (core/fleet.h).
+# controller's MiddlewayPipeline per vehicle, one call per step (core/fleet.h). It links the
+# radar model, not the whole core: middleway_sumo loads it next to SUMO's own bundled libcurl and
+# OpenLDAP, and Debian's (the core's, through gps2vsl) must not share a link group with those.
 add_library(${PROJECT_NAME}_fleet src/core/fleet.cpp)
-target_link_libraries(${PROJECT_NAME}_fleet PUBLIC ${PROJECT_NAME}_core ${middleway_controller_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_fleet PUBLIC ${PROJECT_NAME}_radar ${middleway_controller_LIBRARIES})
+target_link_options(${PROJECT_NAME}_fleet PRIVATE -Wl,--no-undefined)
 target_compile_options(${PROJECT_NAME}_fleet PRIVATE -Wall -Wextra)
 
 add_executable(derive_vsl_schedule src/tools/derive_vsl_schedule.cpp)
@@ -63,7 +70,7 @@ target_link_libraries(derive_vsl_schedule ${PROJECT_NAME}_core)
 add_executable(check_drive_inputs src/tools/check_drive_inputs.cpp)
 target_link_libraries(check_drive_inputs ${PROJECT_NAME}_core)
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_fleet
+install(TARGETS ${PROJECT_NAME}_radar ${PROJECT_NAME}_core ${PROJECT_NAME}_fleet
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -123,17 +130,17 @@ if(NOT MW_SANITIZE)
           RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
   install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-  # Python binding of the radar model's constants and the fleet: middleway_sim.fleet, next to
+  # Python binding of the radar model's constants: middleway_sim.radar, next to
   # the messages in devel's python path (and installed there), as middleway_controller.pipeline.
   find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  set_target_properties(${PROJECT_NAME}_core ${PROJECT_NAME}_fleet PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  add_library(${PROJECT_NAME}_fleet_py MODULE src/py/fleet_module.cpp)
-  target_link_libraries(${PROJECT_NAME}_fleet_py PRIVATE ${PROJECT_NAME}_fleet pybind11::module)
-  set_target_properties(${PROJECT_NAME}_fleet_py PROPERTIES OUTPUT_NAME fleet PREFIX ""
+  set_target_properties(${PROJECT_NAME}_radar ${PROJECT_NAME}_core ${PROJECT_NAME}_fleet PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_library(${PROJECT_NAME}_radar_py MODULE src/py/radar_module.cpp)
+  target_link_libraries(${PROJECT_NAME}_radar_py PRIVATE ${PROJECT_NAME}_radar pybind11::module)
+  set_target_properties(${PROJECT_NAME}_radar_py PROPERTIES OUTPUT_NAME radar PREFIX ""
     SUFFIX ".${Python3_SOABI}${CMAKE_SHARED_MODULE_SUFFIX}" CXX_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
-  install(TARGETS ${PROJECT_NAME}_fleet_py LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+  install(TARGETS ${PROJECT_NAME}_radar_py LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
   install(DIRECTORY test/scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
 
   catkin_install_python(PROGRAMS scripts/bench_speed scripts/budget scripts/determinism_check scripts/downsample_bag.py

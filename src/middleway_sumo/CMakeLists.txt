@@ -3,17 +3,69 @@ project(middleway_sumo)
 
 # Python package (core: corridor, network, radar, run loop, metrics; ros: package paths) and
 # the command-line tools. SUMO and Ray come from the project venv (requirements.txt).
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS middleway_controller middleway_sim)
 catkin_python_setup()
 catkin_package()
+
+#catkin_lint: ignore_once cmake_unused_option
+option(MW_SANITIZE "the workspace's sanitizer build (scripts/test.sh)" OFF)
+
+# The per-step work of a run in C++ (core/sumo_fleet.h): libsumo's C++ API (libsumocpp and its
+# headers, from the venv's eclipse-sumo wheel: the same SUMO build as the Python libsumo) and
+# middleway_sim's fleet, with its Python binding middleway_sumo.sumo_fleet. Not in the
+# sanitizer build, which builds no Python bindings.
+if(NOT MW_SANITIZE)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  if(NOT MW_PYTHON)
+    message(FATAL_ERROR "middleway_sumo: MW_PYTHON (the project venv's python) is not set: build with scripts/build.sh")
+  endif()
+  execute_process(COMMAND ${MW_PYTHON} -c "import os, sumo; print(os.path.dirname(sumo.__file__))"
+                  OUTPUT_VARIABLE MW_SUMO_HOME OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE mw_sumo_rc ERROR_QUIET)
+  if(NOT mw_sumo_rc EQUAL 0)
+    message(FATAL_ERROR "middleway_sumo: eclipse-sumo is not installed in ${MW_PYTHON}'s venv: run scripts/setup.sh")
+  endif()
+  find_package(SUMO CONFIG REQUIRED PATHS ${MW_SUMO_HOME}/cmake NO_DEFAULT_PATH)
+  find_package(ZLIB REQUIRED)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  include_directories(include)
+  include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+  add_library(${PROJECT_NAME}_core src/core/sumo_fleet.cpp)
+  # Of the catkin libraries only the fleet's own (fleet, radar model, controller core): not
+  # middleway_sim's core, whose Debian libcurl/OpenLDAP (through gps2vsl) must not share this
+  # module's link group with the copies bundled with libsumocpp (their exit handlers crash).
+  set(mw_fleet_libraries "")
+  foreach(lib ${catkin_LIBRARIES})
+    # targets in this workspace, library paths from another one
+    if(lib MATCHES "(^|/lib)middleway_sim_(fleet|radar)(\\.so)?$|(^|/lib)middleway_controller_core(\\.so)?$")
+      list(APPEND mw_fleet_libraries ${lib})
+    endif()
+  endforeach()
+  list(LENGTH mw_fleet_libraries mw_n)
+  if(NOT mw_n EQUAL 3)
+    message(FATAL_ERROR "middleway_sumo: expected the fleet, radar and controller core libraries among ${catkin_LIBRARIES}, found: ${mw_fleet_libraries}")
+  endif()
+  target_link_libraries(${PROJECT_NAME}_core PUBLIC ${mw_fleet_libraries} SUMO::libsumocpp ZLIB::ZLIB)
+  target_link_options(${PROJECT_NAME}_core PRIVATE -Wl,--no-undefined)
+  target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
+  set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_library(${PROJECT_NAME}_py MODULE src/py/sumo_fleet_module.cpp)
+  target_link_libraries(${PROJECT_NAME}_py PRIVATE ${PROJECT_NAME}_core pybind11::module)
+  set_target_properties(${PROJECT_NAME}_py PROPERTIES OUTPUT_NAME sumo_fleet PREFIX ""
+    SUFFIX ".${Python3_SOABI}${CMAKE_SHARED_MODULE_SUFFIX}" CXX_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+  install(TARGETS ${PROJECT_NAME}_core
+          ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+          LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+  install(TARGETS ${PROJECT_NAME}_py LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+endif()
 
 catkin_install_python(PROGRAMS tools/study tools/station_fit tools/benchmark tools/plot_study tools/string_scenario tools/collisions
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # End-to-end tests on a short window (test/test_study.py; ~90 s on 2 cores). Not in the sanitizer
 # build (MW_SANITIZE): it builds no ROS layer, so no pipeline binding for the runs.
-#catkin_lint: ignore_once cmake_unused_option
-option(MW_SANITIZE "the workspace's sanitizer build (scripts/test.sh)" OFF)
 if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
   add_test(NAME ${PROJECT_NAME}_test_study
     COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_study.py)

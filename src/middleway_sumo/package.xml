@@ -7,7 +7,10 @@
   <maintainer email="middleway@example.org">middleway developers</maintainer>
   <license>MIT</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>middleway_controller</build_depend>
   <build_depend>middleway_sim</build_depend>
+  <build_depend>pybind11-dev</build_depend>
+  <build_depend>zlib</build_depend>
   <exec_depend>middleway_controller</exec_depend>
   <exec_depend>middleway_sim</exec_depend>
   <exec_depend>gps2vsl</exec_depend>

@@ -166,45 +166,47 @@ class StringOfControlledVehicles(unittest.TestCase):
 class MergeModes(unittest.TestCase):
     """Where a lane ends on a controlled vehicle's route (acceleration lane; the main edge before
     its own off-ramp) SUMO's checks are on (speed mode 31), elsewhere off (0); README
-    "Collisions: who and why". Cases by hand from that rule."""
+    "Collisions: who and why". Cases by hand from that rule, against the C++ rule the run uses
+    (middleway_sumo.sumo_fleet.sumo_checks_wanted)."""
 
     def test_speed_mode_by_place(self):
         from middleway_sumo.core import env
         env.setup()
-        from libsumo import constants as tc
         from middleway_sumo.core import simulation as S
-        modes = {}
+        from middleway_sumo.sumo_fleet import sumo_checks_wanted
+        accel_edges = {"m1"}            # m1's lane 5 (model lane, 1 = leftmost) is an acceleration lane
+        exit_edge = {"m3": "off60.460"}  # m3 ends at the off-ramp off60.460
 
-        class Vehicle:
-            @staticmethod
-            def setSpeedMode(vid, mode):
-                modes[vid] = mode
+        def wanted(road, lane, dest):
+            return sumo_checks_wanted(accel_edges, exit_edge, 4, road, lane, dest)
 
-        class Traci:
-            vehicle = Vehicle
-
-        class Fleet:   # lane 1 = leftmost at y = 0, 3.2 m lanes, as Fleet.laneOf
-            @staticmethod
-            def lane_of(y):
-                return 1 + int(round(-y / 3.2))
-
-        def at(road, lane):
-            return {tc.VAR_ROAD_ID: road, tc.VAR_POSITION: (100.0, -3.2 * (lane - 1))}
-
-        accel_edges = {"m1"}
-        exit_edge = {"m3": "off60.460"}
-        dest = {"merging": "m21", "main_lane": "m21", "exiting": "off60.460", "through": "m21"}
-        state = {"merging": at("m1", 5), "main_lane": at("m1", 4), "exiting": at("m3", 2), "through": at("m3", 4)}
-        names = list(state)
-        merging = S._merge_modes(Traci, Fleet, state, names, accel_edges, exit_edge, dest, set(), tc)
-        self.assertEqual(merging, {"merging", "exiting"})
-        self.assertEqual(modes, {"merging": S.SPEED_MODE_MERGE, "exiting": S.SPEED_MODE_MERGE})
+        self.assertTrue(wanted("m1", 5, "m21"))           # on the acceleration lane
+        self.assertFalse(wanted("m1", 4, "m21"))          # merged: the main lanes of the same edge
+        self.assertTrue(wanted("m3", 2, "off60.460"))     # the edge before its own off-ramp, any lane
+        self.assertFalse(wanted("m3", 4, "m21"))          # through traffic on that edge
+        self.assertFalse(wanted("m4", 1, "off60.460"))    # past the exit edge
+        self.assertFalse(wanted("m2", 5, "m21"))          # lane 5 where no acceleration lane is listed
         self.assertEqual((S.SPEED_MODE_MERGE, S.SPEED_MODE_BARRIER), (31, 0))
-        # merged into the main lanes / past the exit edge: back to the barrier's mode 0;
-        # a vehicle gone from the subscription (arrived, removed) gets no call
-        state = {"merging": at("m1", 4), "exiting": at("m4", 1), "through": at("m3", 4)}
-        modes.clear()
-        merging = S._merge_modes(Traci, Fleet, state, list(state), accel_edges, exit_edge, dest,
-                                 merging | {"gone"}, tc)
-        self.assertEqual(merging, set())
-        self.assertEqual(modes, {"merging": S.SPEED_MODE_BARRIER, "exiting": S.SPEED_MODE_BARRIER})
+
+
+class RadarSeed(unittest.TestCase):
+    """A controlled vehicle's radar seed is CRC-32 of "<seed>/<id>" (README), computed in C++ by
+    zlib; here against a bitwise CRC-32 (reflected polynomial 0xEDB88320, init and final xor
+    0xFFFFFFFF, the standard's definition) written out in the test."""
+
+    @staticmethod
+    def crc32(data):
+        c = 0xFFFFFFFF
+        for byte in data:
+            c ^= byte
+            for _ in range(8):
+                c = (c >> 1) ^ (0xEDB88320 if c & 1 else 0)
+        return c ^ 0xFFFFFFFF
+
+    def test_seed_is_crc32(self):
+        from middleway_sumo.core import env
+        env.setup()
+        from middleway_sumo.sumo_fleet import radar_seed
+        self.assertEqual(self.crc32(b"123456789"), 0xCBF43926)   # the standard's check value
+        for seed, vid in ((1, "s0"), (7, "c_3_m21_12"), (123456, "i_1_off65.765_1")):
+            self.assertEqual(radar_seed(seed, vid), self.crc32(("%d/%s" % (seed, vid)).encode()))

@@ -23,6 +23,7 @@ int Fleet::addVehicle(double length_m, bool controlled, unsigned radar_seed) {
   const int id = int(known_.size());
   Known k;
   k.length_m = length_m;
+  max_length_m_ = std::max(max_length_m_, length_m);
   known_.push_back(k);
   if (controlled) {
     RadarParams rp = config_.radar;
@@ -79,9 +80,7 @@ std::vector<Fleet::Command> Fleet::step(double stamp_s, const std::vector<FleetT
   for (std::size_t j = 0; j < order_.size(); ++j) order_x_[j] = traffic[order_[j]].x_m;
   // Candidates: front bumper within the radar's range plus the longest vehicle (the model
   // measures to the rear bumper and drops what is out of range).
-  double max_len = 0.0;
-  for (const Known& k : known_) max_len = std::max(max_len, k.length_m);
-  const double reach_m = config_.radar.max_range_m + max_len;
+  const double reach_m = config_.radar.max_range_m + max_length_m_;
 
   std::vector<Command> out;
   out.reserve(controlled.size());

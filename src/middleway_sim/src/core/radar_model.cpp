@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 
 namespace middleway_sim {
 
@@ -15,8 +14,10 @@ RadarModel::RadarModel(const RadarParams& params) : params_(params), rng_(params
 std::array<RadarTrackSim, RadarModel::kSlots> RadarModel::scan(
     double t_s, const std::vector<Vehicle>& vehicles, double ego_pos, double ego_speed,
     double ego_accel, int ego_lane) {
-  struct Seen { const Vehicle* v; double dist, lat; };
-  std::vector<Seen> seen;
+  // Scratch reused across cycles (a fleet runs two scans per vehicle and step): no allocation
+  // once the vectors have grown.
+  std::vector<Seen>& seen = seen_;
+  seen.clear();
   for (const auto& v : vehicles) {
     const double dist = v.position_m - v.length_m - ego_pos;
     // Lateral position blends from the old to the new lane over a lane change.
@@ -33,12 +34,13 @@ std::array<RadarTrackSim, RadarModel::kSlots> RadarModel::scan(
   std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) { return a.dist < b.dist; });
   if (seen.size() > size_t(kSlots)) seen.resize(kSlots);
 
-  // Keep the slots of vehicles still in view; free the others.
-  std::set<int> in_view;
-  for (const auto& s : seen) in_view.insert(s.v->id);
-  for (auto it = slot_of_vehicle_.begin(); it != slot_of_vehicle_.end();) {
-    it = in_view.count(it->first) ? std::next(it) : slot_of_vehicle_.erase(it);
-  }
+  // Keep the slots of vehicles still in view; free the others (at most kSlots of each).
+  const auto in_view = [&](int id) {
+    return std::any_of(seen.begin(), seen.end(), [id](const Seen& s) { return s.v->id == id; });
+  };
+  slot_of_vehicle_.erase(std::remove_if(slot_of_vehicle_.begin(), slot_of_vehicle_.end(),
+                                        [&](const std::pair<int, int>& kv) { return !in_view(kv.first); }),
+                         slot_of_vehicle_.end());
   std::array<bool, kSlots> used{};
   for (const auto& kv : slot_of_vehicle_) used[kv.second] = true;
 
@@ -47,12 +49,14 @@ std::array<RadarTrackSim, RadarModel::kSlots> RadarModel::scan(
   std::array<RadarTrackSim, kSlots> out{};
   for (const auto& s : seen) {
     bool is_new = false;
-    auto it = slot_of_vehicle_.find(s.v->id);
+    const int id = s.v->id;
+    auto it = std::find_if(slot_of_vehicle_.begin(), slot_of_vehicle_.end(),
+                           [id](const std::pair<int, int>& kv) { return kv.first == id; });
     int slot;
     if (it == slot_of_vehicle_.end()) {
       slot = int(std::find(used.begin(), used.end(), false) - used.begin());
       used[slot] = true;
-      slot_of_vehicle_[s.v->id] = slot;
+      slot_of_vehicle_.emplace_back(id, slot);
       is_new = true;
     } else {
       slot = it->second;

@@ -44,7 +44,10 @@ struct FleetConfig {
 // One vehicle of the simulator in one step (front bumper position x along the road).
 struct FleetTrafficVehicle {
   int id = -1;                        // Fleet::addVehicle's id
-  double x_m = 0.0, y_m = 0.0, speed_mps = 0.0, accel_mps2 = 0.0;
+  double x_m = 0.0, y_m = 0.0, speed_mps = 0.0;
+  // Read only for a controlled vehicle's follower (the hard-braking count); NaN is fine for the
+  // others: the radar model's relative acceleration is not passed to the pipeline.
+  double accel_mps2 = 0.0;
   bool radar_visible = true;          // on the main line (radar sees it); false on ramps
 };
 
@@ -115,6 +118,7 @@ class Fleet {
   std::vector<Known> known_;
   std::vector<std::unique_ptr<Controlled>> controlled_;  // by id, null when not controlled
   std::vector<double> gantry_x_m_;
+  double max_length_m_ = 0.0;  // of all vehicles added
   FleetMetrics metrics_;
   // scratch, reused
   std::vector<int> order_;

@@ -6,8 +6,8 @@
 #pragma once
 
 #include <array>
-#include <map>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "middleway_sim/core/traffic.h"
@@ -64,9 +64,14 @@ class RadarModel {
   const RadarParams& params() const { return params_; }
 
  private:
+  struct Seen {
+    const Vehicle* v;
+    double dist, lat;
+  };
   RadarParams params_;
-  std::map<int, int> slot_of_vehicle_;
+  std::vector<std::pair<int, int>> slot_of_vehicle_;  // (vehicle id, slot), at most kSlots
   std::mt19937 rng_;
+  std::vector<Seen> seen_;  // scratch of scan()
 };
 
 }  // namespace middleway_sim

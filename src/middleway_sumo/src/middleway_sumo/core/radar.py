@@ -1,11 +1,11 @@
 """The controlled vehicles' RAV4 radar is middleway_sim's own RadarModel (C++,
 src/middleway_sim/include/middleway_sim/core/radar_model.h), run inside the fleet
-(middleway_sim.fleet). Its constants are read from there, never repeated here."""
+(middleway_sumo.sumo_fleet). Its constants (middleway_sim.radar) are read from there, never repeated here."""
 
 
 def radar_params():
     """middleway_sim's RadarParams defaults (range, field of view, noise, dropouts, lead range)."""
-    from middleway_sim.fleet import RadarParams
+    from middleway_sim.radar import RadarParams
     return RadarParams()
 
 

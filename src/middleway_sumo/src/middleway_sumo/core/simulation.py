@@ -1,16 +1,15 @@
-"""One run: the corridor window in SUMO (libsumo, in process, 0.1 s steps) with a share p of
-the inflow driven by MiddlewayPipeline at 10 Hz. Returns the run's metrics (one table row).
+"""One run: the corridor window in SUMO (0.1 s steps) with a share p of the inflow driven by
+MiddlewayPipeline at 10 Hz. Returns the run's metrics (one table row).
 
-Per step, Python makes four kinds of libsumo call: the step, one fetch of every vehicle's
-variable subscription (position, speed, acceleration, road; for the controlled vehicles also
-SUMO's leader and follower), one call of the C++ fleet (middleway_sim.fleet: each controlled
-vehicle's radar view by middleway_sim's RadarModel, lead, posted limit, MiddlewayPipeline cycle
-and metrics), and one setSpeed per controlled vehicle."""
+The per-step work is C++ (middleway_sumo.sumo_fleet, core/sumo_fleet.h): libsumo's C++ API
+steps SUMO, registers departures and arrivals, reads every vehicle's position, speed,
+acceleration and road with libsumo's getters and each controlled vehicle's SUMO leader and
+follower, runs middleway_sim's fleet (each controlled vehicle's radar view by middleway_sim's
+RadarModel, lead, posted limit, MiddlewayPipeline cycle, metrics) and sends the commands.
+Python calls it twice per step (advance, control) and keeps the 1 Hz all-vehicle metrics."""
 import bisect
 import csv
 import math
-import zlib
-import os
 import time
 from dataclasses import dataclass
 
@@ -44,7 +43,6 @@ SPEED_MODE_MERGE = 31          # all of SUMO's checks on
 # SUMO's own driver model drives it (its car following, braking up to emergencyDecel) until the
 # warning goes off. Without it, humans cutting in with lcAssertive 3 in front of a controlled
 # car leave gaps no ACC braking (-3.5 m/s^2) closes.
-LF_SAMPLE_EVERY = 50           # steps between two timings of the leader/follower searches
 # The cost timers: this process's CPU time, so the costs (and their ratio) do not count the
 # time other processes on a shared machine hold the core.
 CLOCK = time.process_time
@@ -65,9 +63,6 @@ class RunConfig:
     mm_hi: float = C.MM_START
     mm_lo: float = C.MM_END
     record_stations: bool = False
-    # benchmark only: after the run, this many steps (in blocks, alternately with and without
-    # the vehicles' subscriptions) time SUMO's step alone and the subscriptions' share of it
-    reference_steps: int = 0
 
 
 def load_schedule(path):
@@ -97,7 +92,8 @@ class Metrics:
         self.all_speed_sum = 0.0
         self.collisions = 0
         self.arrived_end = 0
-        self.travel_times = []
+        self.travel_time_sum_s = 0.0  # vehicles departed and arrived within the run
+        self.travel_time_n = 0
         self.seg = {}            # 1 km segment -> [n, sum, sum of squares] of sampled speeds
         self.teleports = 0
         self.ctrl = None         # the fleet's metrics at the end
@@ -112,54 +108,53 @@ class PostedLimits:
         self.rows = [sched.get(g, []) for g in gantry_ids]
         self.times = [[t for t, _ in r] for r in self.rows]
 
+        changes = sorted({t for ts in self.times for t in ts})
+        self.changes = changes
+        self.valid = (math.inf, -math.inf)   # the cached limits hold for valid[0] <= t < valid[1]
+        self.cached = None
+
     def at(self, t_unix):
+        lo, hi = self.valid
+        if lo <= t_unix < hi:
+            return self.cached
         out = self.np.full(len(self.rows), math.nan)
         for i, (ts, rows) in enumerate(zip(self.times, self.rows)):
             j = bisect.bisect_right(ts, t_unix) - 1   # the last change at or before t (posted_mph's rule)
             if j >= 0:
                 out[i] = rows[j][1] * C.MPS_PER_MPH
+        k = bisect.bisect_right(self.changes, t_unix)   # no gantry changes between these two
+        self.valid = (self.changes[k - 1] if k > 0 else -math.inf, self.changes[k] if k < len(self.changes) else math.inf)
+        self.cached = out
         return out
 
 
-def make_fleet(traci, tc, drive_mode, leftmost_lane_id, visible_roads="m:", sampled_roads="m"):
-    """The C++ fleet (middleway_sim.fleet): radar model + MiddlewayPipeline per controlled vehicle.
-    The lane geometry (width, lateral position of the leftmost lane) is read from the network.
-    The radar sees the vehicles on roads whose id starts with one of visible_roads (the main
-    line "m..." and junctions ":...", not the ramps); the 1 Hz metrics sample sampled_roads."""
-    from middleway_sim.fleet import Fleet
-    shape = traci.lane.getShape(leftmost_lane_id)
-    return Fleet(drive_mode=drive_mode, set_speed_mps=SET_SPEED_MPS, step_s=STEP_S, radar_period_s=RADAR_PERIOD_S,
-                 sim_lane_width_m=traci.lane.getWidth(leftmost_lane_id), leftmost_lane_y_m=shape[0][1],
-                 min_gap_m=MIN_GAP_M, paper_rule_tol_mps=PAPER_RULE_TOL_MPS, hard_brake_mps2=HARD_BRAKE_MPS2,
-                 headway_min_speed_mps=HEADWAY_MIN_SPEED_MPS,
-                 var_ids={"position": tc.VAR_POSITION, "speed": tc.VAR_SPEED, "acceleration": tc.VAR_ACCELERATION,
-                          "road_id": tc.VAR_ROAD_ID, "leader": tc.VAR_LEADER, "follower": tc.VAR_FOLLOWER},
-                 speed_of=traci.vehicle.getSpeed, visible_roads=visible_roads, sampled_roads=sampled_roads)
+def open_run(sumo_args, leftmost_lane, drive_mode, seed, visible_roads="m:", sampled_roads="m", net=None):
+    """The C++ run (middleway_sumo.sumo_fleet.Run): starts SUMO with sumo_args; the lane geometry
+    (width, lateral position of the leftmost lane) is read from the network. The radar sees the
+    vehicles on roads whose id starts with one of visible_roads (the main line "m..." and
+    junctions ":...", not the ramps); the 1 Hz metrics sample sampled_roads. net (a corridor
+    Network): its acceleration lanes, off-ramps and downstream end."""
+    from middleway_sumo.sumo_fleet import Run
+    roads = {}
+    if net is not None:
+        roads = dict(acceleration_edges={e for e, (_, _, lane0) in net.edge_x.items() if lane0 == 1},
+                     exit_of=dict(net.exit_edge), main_lanes=C.LANES, arrival_marker="_%s_" % net.main_edges[-1])
+    return Run(sumo_args=sumo_args, leftmost_lane=leftmost_lane, drive_mode=drive_mode, set_speed_mps=SET_SPEED_MPS,
+               step_s=STEP_S, radar_period_s=RADAR_PERIOD_S, min_gap_m=MIN_GAP_M,
+               paper_rule_tol_mps=PAPER_RULE_TOL_MPS, hard_brake_mps2=HARD_BRAKE_MPS2,
+               headway_min_speed_mps=HEADWAY_MIN_SPEED_MPS, visible_roads=visible_roads,
+               sampled_roads=sampled_roads, lead_range_m=lead_max_range_m(), follower_range_m=FOLLOWER_RANGE_M,
+               speed_mode_barrier=SPEED_MODE_BARRIER, speed_mode_merge=SPEED_MODE_MERGE, run_seed=seed, **roads)
 
 
-VARS_ALL = ("VAR_POSITION", "VAR_SPEED", "VAR_ACCELERATION", "VAR_ROAD_ID")
-
-
-def subscribe_departed(traci, tc, fleet, vid, controlled, radar_seed):
-    """A departed vehicle: its variable subscription (controlled: also SUMO's leader within the
-    ACC's range and its follower) and its place in the fleet."""
-    vars_all = [getattr(tc, v) for v in VARS_ALL]
-    if controlled:
-        traci.vehicle.subscribe(vid, vars_all + [tc.VAR_LEADER, tc.VAR_FOLLOWER],
-                                parameters={tc.VAR_LEADER: lead_max_range_m(), tc.VAR_FOLLOWER: FOLLOWER_RANGE_M})
-        traci.vehicle.setSpeedMode(vid, SPEED_MODE_BARRIER)
-    else:
-        traci.vehicle.subscribe(vid, vars_all)
-    fleet.add(vid, traci.vehicle.getLength(vid), controlled, radar_seed)
-
-
-def run(cfg: RunConfig, trace=None, progress=None):
+def run(cfg: RunConfig, trace=None, progress=None, observer=None):
     """progress(t_sim_s, cost, vehicles): called once per simulated minute (the benchmark's
-    running figures); trace(vid, t_sim_s, x, v, state) per controlled vehicle-step."""
+    running figures; cost: the C++ run's CPU time per part); trace(vid, t_sim_s, x, v, state)
+    per controlled vehicle-step; observer(sumo_run, t_sim_s) after each SUMO step, before its
+    control (the collision log)."""
+    c_start = CLOCK()
     setup()
-    import libsumo as traci
     import numpy as np
-    from libsumo import constants as tc
 
     if not (0.0 <= cfg.penetration <= 1.0):
         raise ValueError("penetration %r outside [0, 1]" % cfg.penetration)
@@ -174,103 +169,41 @@ def run(cfg: RunConfig, trace=None, progress=None):
     g_x = sorted((net.x(mm), g) for g, mm in net.gantries())
     g_xs = np.array([gx for gx, _ in g_x])
     limits = PostedLimits(sched, [g for _, g in g_x])
-    traci.start([sumo_binary("sumo"), "-n", net.net_file, "-r", net.routes_file, "-a", net.add_file,
-                 "--step-length", str(STEP_S), "--seed", str(cfg.seed), "--begin", "0",
-                 "--end", str(dur + cfg.reference_steps * STEP_S),
+    sumo_args = [sumo_binary("sumo"), "-n", net.net_file, "-r", net.routes_file, "-a", net.add_file,
+                 "--step-length", str(STEP_S), "--seed", str(cfg.seed), "--begin", "0", "--end", str(dur),
                  "--collision.action", "remove", "--collision.check-junctions", "true",
                  "--collision.mingap-factor", "0", "--no-step-log", "true", "--no-warnings", "true",
-                 "--time-to-teleport", "300", "--default.speeddev", "0"])
+                 "--time-to-teleport", "300", "--default.speeddev", "0"]
     m = Metrics()
-    depart_t = {}
-    controlled = set()
-    end_edge = net.main_edges[-1]
     x_end = net.x(cfg.mm_lo)
     seg_m = 1000.0
     st_sorted = sorted((net.x(mm), mm) for mm in net.stations)
     station_acc = {}    # (mm, bin) -> [sum, n]
-    cost = {"sumo_s": 0.0, "fetch_s": 0.0, "fleet_s": 0.0, "command_s": 0.0, "metrics_s": 0.0,
-            "ctrl_vehicle_steps": 0, "steps": 0, "ctrl_steps": 0, "fetched_vehicle_steps": 0,
-            "lf_s": 0.0, "lf_samples": 0, "lf_sampled_vehicle_steps": 0}
     sample_every = int(round(SAMPLE_PERIOD_S / STEP_S))
-    accel_edges = {e for e, (_, _, lane0) in net.edge_x.items() if lane0 == 1}   # lane 0: acceleration lane
-    merging = set()      # controlled vehicles where a lane ends on their route (SPEED_MODE_MERGE)
-    dest = {}            # controlled vehicle -> the last edge of its route
+    cost_py = {"metrics_s": 0.0, "setup_s": 0.0}
     step = 0
+    sim = open_run(sumo_args, "%s_%d" % (net.main_edges[0], C.LANES - 1), STYLES[cfg.style], cfg.seed, net=net)
     try:
-        fleet = make_fleet(traci, tc, STYLES[cfg.style], "%s_%d" % (net.main_edges[0], C.LANES - 1))
-        fleet.set_gantries(list(g_xs))
-        while traci.simulation.getMinExpectedNumber() > 0 or step * STEP_S < dur:
-            if step * STEP_S >= dur:
-                break
-            w0 = CLOCK()
-            traci.simulationStep()
-            w1 = CLOCK()
-            cost["sumo_s"] += w1 - w0
-            cost["steps"] += 1
+        sim.set_gantries(list(g_xs))
+        cost_py["setup_s"] = CLOCK() - c_start   # network, SUMO's start
+        while step * STEP_S < dur:
+            t_sim = sim.advance()
             step += 1
-            t_sim = traci.simulation.getTime()
+            if observer is not None:
+                observer(sim, t_sim)
             stamp = t0 + t_sim
-            for vid in traci.simulation.getDepartedIDList():
-                depart_t[vid] = t_sim
-                ctl = traci.vehicle.getTypeID(vid).startswith("middleway")
-                if ctl:
-                    controlled.add(vid)
-                    dest[vid] = traci.vehicle.getRoute(vid)[-1]
-                subscribe_departed(traci, tc, fleet, vid, ctl, zlib.crc32(("%d/%s" % (cfg.seed, vid)).encode()))
-            arrived = traci.simulation.getArrivedIDList()
-            for vid in arrived:
-                if vid in controlled:
-                    controlled.discard(vid)
-                    dest.pop(vid, None)
-                    fleet.remove(vid)
-                if vid in depart_t:
-                    m.travel_times.append(t_sim - depart_t.pop(vid))
-            m.collisions += len(traci.simulation.getCollisions())
-            m.teleports += traci.simulation.getStartingTeleportNumber()
-            m.arrived_end += sum(1 for vid in arrived if ("_" + end_edge + "_") in vid)
             sample = step % sample_every == 0
             if progress is not None and step % PROGRESS_EVERY == 0:
-                progress(t_sim, cost, len(depart_t))
-            if not controlled and not sample:
+                progress(t_sim, dict(sim.cost, **cost_py), sim.counts)
+            if not sim.any_controlled and not sample:
                 continue
-            # every vehicle's subscription (the controlled vehicles' radar needs it each step)
-            f0 = CLOCK()
-            state = traci.vehicle.getAllSubscriptionResults()
             lim = limits.at(stamp)
-            f1 = CLOCK()
-            # controlled vehicles: radar, lead, gantry, pipeline, metrics (C++), then the commands
-            names, speeds, states, xs, vs = fleet.step(stamp, state, lim, trace is not None, sample)
-            f2 = CLOCK()
-            set_speed = traci.vehicle.setSpeed
-            drivers = set(fleet.drivers)
-            for vid, v in zip(names, speeds):
-                set_speed(vid, -1.0 if vid in drivers else v)   # -1: SUMO's own driver model
-            merging = _merge_modes(traci, fleet, state, names, accel_edges, net.exit_edge, dest, merging, tc, drivers)
-            f3 = CLOCK()
-            if controlled:
-                cost["fetch_s"] += f1 - f0
-                cost["fetched_vehicle_steps"] += len(state)
-                cost["ctrl_steps"] += 1
-                cost["ctrl_vehicle_steps"] += len(names)
-            else:
-                cost["metrics_s"] += f1 - f0
-            cost["fleet_s"] += f2 - f1
-            cost["command_s"] += f3 - f2
-            if names and step % LF_SAMPLE_EVERY == 0:
-                lead_range_m = lead_max_range_m()
-                # SUMO computes the subscribed leader/follower inside its step: time the same
-                # searches (the getters) now and then, to move their cost to the controlled side
-                l0 = CLOCK()
-                for vid in names:
-                    traci.vehicle.getLeader(vid, lead_range_m)
-                    traci.vehicle.getFollower(vid, FOLLOWER_RANGE_M)
-                cost["lf_s"] += CLOCK() - l0
-                cost["lf_samples"] += 1
-                cost["lf_sampled_vehicle_steps"] += len(names)
+            # C++: every vehicle's state, the controlled vehicles' radar, lead, gantry, pipeline,
+            # metrics and commands
+            _, xs, vs, states = sim.control(stamp, lim, sample, trace is not None)
             if trace is not None:
-                for vid, st in zip(names, states):
-                    s = state[vid]
-                    trace(vid, t_sim, s[tc.VAR_POSITION][0], s[tc.VAR_SPEED], st)
+                for vid, x, v, st in states:
+                    trace(vid, t_sim, x, v, st)
             if sample:
                 # all vehicles on the main line, sampled (vectorised)
                 s0 = CLOCK()
@@ -284,12 +217,17 @@ def run(cfg: RunConfig, trace=None, progress=None):
                             a = station_acc.setdefault((mm, bin_i), [0.0, 0])
                             a[0] += float(vs[near].sum())
                             a[1] += n
-                cost["metrics_s"] += CLOCK() - s0
-        m.ctrl = fleet.metrics
-        if cfg.reference_steps > 0:
-            cost["reference"] = _reference(traci, tc, controlled, cfg.reference_steps)
+                cost_py["metrics_s"] += CLOCK() - s0
+        m.ctrl = sim.metrics
+        counts = sim.counts
+        cost = dict(sim.cost, **cost_py)
     finally:
-        traci.close()
+        sim.close()
+    m.collisions = counts["collisions"]
+    m.teleports = counts["teleports"]
+    m.arrived_end = counts["arrived_end"]
+    m.travel_time_sum_s = counts["travel_time_sum_s"]
+    m.travel_time_n = counts["travel_time_n"]
     row = _row(cfg, rds, m, dur, x_end)
     row["_cost"] = cost
     row["_human"] = net.human   # the human drivers' fitted IDM (corridor.fit_human_driver)
@@ -297,58 +235,6 @@ def run(cfg: RunConfig, trace=None, progress=None):
         row["_stations"] = {k: a[0] / a[1] for k, a in station_acc.items()}
         row["_t0"] = t0
     return row
-
-
-def _merge_modes(traci, fleet, state, names, accel_edges, exit_edge, dest, merging, tc, drivers=()):
-    """The speed mode of each controlled vehicle: SPEED_MODE_MERGE while on an acceleration lane
-    (lateral position beyond the main lanes), on the main edge before its own off-ramp or taken
-    over by its driver (drivers), SPEED_MODE_BARRIER elsewhere. Returns the new set."""
-    now = set(drivers)
-    for vid in names:
-        s = state[vid]
-        road = s[tc.VAR_ROAD_ID]
-        if ((road in accel_edges and fleet.lane_of(s[tc.VAR_POSITION][1]) > C.LANES)
-                or (road in exit_edge and dest.get(vid) == exit_edge[road])):
-            now.add(vid)
-    for vid in now - merging:
-        traci.vehicle.setSpeedMode(vid, SPEED_MODE_MERGE)
-    for vid in merging - now:
-        if vid in state:
-            traci.vehicle.setSpeedMode(vid, SPEED_MODE_BARRIER)
-    return now
-
-
-def _reference(traci, tc, controlled, steps, block=50):
-    """After the measured run (its metrics are complete): SUMO's step with and without the
-    vehicles' variable subscriptions, in alternating blocks of `block` steps, so the share of
-    SUMO's step that is the subscriptions' bookkeeping (needed for the controlled vehicles'
-    radar) is measured in the same run. The controlled vehicles drive as SUMO's drivers here."""
-    for vid in controlled:
-        traci.vehicle.setSpeed(vid, -1)
-        traci.vehicle.setSpeedMode(vid, 31)
-    vars_all = [getattr(tc, v) for v in VARS_ALL]
-    out = {"with_s": 0.0, "with_steps": 0, "with_vehicle_steps": 0, "without_s": 0.0, "without_steps": 0,
-           "without_vehicle_steps": 0}
-    subscribed = True
-    done = 0
-    while done < steps and traci.simulation.getMinExpectedNumber() > 0:
-        ids = traci.vehicle.getIDList()
-        for vid in ids:
-            if subscribed:
-                traci.vehicle.subscribe(vid, vars_all)
-            else:
-                traci.vehicle.unsubscribe(vid)
-        key = "with" if subscribed else "without"
-        for _ in range(min(block, steps - done)):
-            n = traci.vehicle.getIDCount()
-            c0 = CLOCK()
-            traci.simulationStep()
-            out[key + "_s"] += CLOCK() - c0
-            out[key + "_steps"] += 1
-            out[key + "_vehicle_steps"] += n
-            done += 1
-        subscribed = not subscribed
-    return out
 
 
 def _sample(m, xs, vs, g_xs, lim_mps, seg_m):
@@ -406,7 +292,7 @@ def _row(cfg, rds, m, dur, x_end):
         "vsl_compliance_controlled": c["ctrl_compliant"] / paper_n if ctrl_steps else nan,
         "vsl_compliance_all": m.all_compliant / m.all_limited if m.all_limited else nan,
         "mean_speed_mps": m.all_speed_sum / max(1, m.all_samples),
-        "mean_travel_time_s": sum(m.travel_times) / len(m.travel_times) if m.travel_times else nan,
+        "mean_travel_time_s": m.travel_time_sum_s / m.travel_time_n if m.travel_time_n else nan,
         "out_per_hour": m.arrived_end / (dur / 3600.0),
         "min_gap_m": c["min_gap_m"] if math.isfinite(c["min_gap_m"]) else nan,
         "min_time_headway_s": c["min_headway_s"] if math.isfinite(c["min_headway_s"]) else nan,

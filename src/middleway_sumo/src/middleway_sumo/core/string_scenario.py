@@ -15,7 +15,7 @@ import subprocess
 
 from . import corridor as C
 from .env import setup, sumo_binary
-from .simulation import STEP_S, STYLES, make_fleet, subscribe_departed
+from .simulation import STEP_S, STYLES, open_run
 
 ROAD_M = 12000.0
 FAST_MPS = 31.0
@@ -52,58 +52,43 @@ def _net(work, variant, duration_s):
 
 
 def run_string(style, n, duration_s, work, seed=1, variant="ahead"):
-    """Returns {member index (0 = front): [(t, x, v, v_des, mode), ...]} and the limit in m/s."""
+    """Returns {member index (0 = front): [(t, x, v, v_des, mode), ...]}, the limit in m/s and the
+    collisions."""
     setup()
-    import libsumo as traci
     import numpy as np
-    from libsumo import constants as tc
 
     if variant not in ("ahead", "alongside"):
         raise ValueError("variant %r: ahead or alongside" % variant)
     net, rou = _net(work, variant, duration_s)
-    traci.start([sumo_binary("sumo"), "-n", net, "-r", rou, "--step-length", str(STEP_S), "--seed", str(seed),
-                 "--collision.action", "remove", "--no-step-log", "true", "--no-warnings", "true"])
+    sumo_args = [sumo_binary("sumo"), "-n", net, "-r", rou, "--step-length", str(STEP_S), "--seed", str(seed),
+                 "--collision.action", "remove", "--no-step-log", "true", "--no-warnings", "true"]
     v_gr = V_GR_MPH * C.MPS_PER_MPH
-    members = []
+    # one road ("road"), the posted limit everywhere: one gantry before the road's start
+    sim = open_run(sumo_args, "road_3", STYLES[style], seed, visible_roads="r:", sampled_roads="")
     try:
+        sim.set_gantries([-1.0])
+        limits = np.array([v_gr])
         gap0 = 2.0 * V0_MPS + 15.0 + 4.6
         x_front = 400.0 + (n - 1) * gap0
+        index = {}
         for i in range(n):
             vid = "s%d" % i
-            traci.vehicle.add(vid, "r", typeID="middleway", departPos=str(x_front - i * gap0), departLane="0",
-                              departSpeed=str(V0_MPS))
-            members.append(vid)
+            sim.add_vehicle(vid, "r", "middleway", "0", "%.6f" % (x_front - i * gap0), "%.6f" % V0_MPS)
+            index[vid] = i
         for k in range(HUMANS):
-            traci.vehicle.add("h%d" % k, "r", typeID="fast", departLane=str(k % 4),
-                              departPos=str(x_front + 40.0 + 25.0 * k), departSpeed=str(FAST_MPS))
-        traci.simulationStep()
-        # one road ("road"), the posted limit everywhere: one gantry before the road's start
-        fleet = make_fleet(traci, tc, STYLES[style], "road_3", visible_roads="r:", sampled_roads="")
-        fleet.set_gantries([-1.0])
-        limits = np.array([v_gr])
-        index = {vid: i for i, vid in enumerate(members)}
-        subscribed = set()
-        for i, vid in enumerate(members):
-            traci.vehicle.setLaneChangeMode(vid, 0)  # the string stays in its lane
+            sim.add_vehicle("h%d" % k, "r", "fast", str(k % 4), "%.6f" % (x_front + 40.0 + 25.0 * k), "%.6f" % FAST_MPS)
+        t = sim.advance()           # the string and the humans depart
+        for vid in index:
+            sim.set_lane_change_mode(vid, 0)  # the string stays in its lane
         trace = {i: [] for i in range(n)}
-        t = 0.0
-        collisions = 0
         while t < duration_s:
-            for vid in traci.vehicle.getIDList():
-                if vid not in subscribed:
-                    subscribe_departed(traci, tc, fleet, vid, vid in index, 1000 * seed + index.get(vid, 0))
-                    subscribed.add(vid)
-            traci.simulationStep()
-            t = traci.simulation.getTime()
-            collisions += len(traci.simulation.getCollisions())
-            state = traci.vehicle.getAllSubscriptionResults()
-            names, speeds, states, _, _ = fleet.step(1000.0 + t, state, limits, True, False)
-            for vid, v, st in zip(names, speeds, states):
-                traci.vehicle.setSpeed(vid, v)
-                s = state[vid]
-                trace[index[vid]].append((t, s[tc.VAR_POSITION][0], s[tc.VAR_SPEED], st.v_des_mps, int(st.mode)))
+            t = sim.advance()
+            _, _, _, states = sim.control(1000.0 + t, limits, False, True)
+            for vid, x, v, st in states:
+                trace[index[vid]].append((t, x, v, st.v_des_mps, int(st.mode)))
+        collisions = sim.counts["collisions"]
     finally:
-        traci.close()
+        sim.close()
     for tr in trace.values():
         tr.sort()
     return trace, v_gr, collisions

@@ -1,0 +1,145 @@
+// One SUMO run with its controlled vehicles, driven through libsumo's C++ API (the PyPI
+// eclipse-sumo wheel's libsumocpp, the same SUMO build as the Python libsumo): per 0.1 s step
+// one SUMO step, the departures and arrivals, every vehicle's position, speed and road read by
+// libsumo's getters (no subscriptions: SUMO keeps none up to date inside its step, and no
+// Python dict is built), SUMO's leader and follower of each controlled vehicle (and the
+// follower's acceleration, for the hard-braking count), one
+// middleway_sim::Fleet step (radar model + MiddlewayPipeline per vehicle) and the commands.
+// The corridor study and the string scenario (Python, middleway_sumo.core) call it twice per
+// step: advance(), then control() with that step's posted limits.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "middleway_sim/core/fleet.h"
+
+namespace middleway_sumo {
+
+// Where a lane ends on a controlled vehicle's route (an acceleration lane; the main edge before
+// its own off-ramp) the merge or exit is the driver's, not the ACC's: SUMO's own checks are on
+// there (README "Collisions: who and why").
+struct RoadRules {
+  std::unordered_set<std::string> acceleration_edges;  // edges whose lane beyond main_lanes is an acceleration lane
+  std::unordered_map<std::string, std::string> exit_of;  // main edge -> the off-ramp it ends at
+  int main_lanes = 4;
+};
+
+// True where SUMO's checks drive (model lane 1 = leftmost; destination: the route's last edge).
+bool sumoChecksWanted(const RoadRules& rules, const std::string& road, int model_lane, const std::string& destination);
+
+// A controlled vehicle's radar seed: CRC-32 of "<run seed>/<vehicle id>" (zlib's, as Python's
+// zlib.crc32), so a run's noise depends on its seed and the vehicle, not on the order of departure.
+unsigned radarSeed(int run_seed, const std::string& vehicle_id);
+
+struct SumoFleetConfig {
+  middleway_sim::FleetConfig fleet;       // its lane geometry is read from leftmost_lane
+  std::vector<std::string> sumo_args;     // as for the sumo binary (first: the binary)
+  std::string leftmost_lane;              // a main-line lane id: width and lateral position of lane 1
+  std::string controlled_type_prefix = "middleway";  // vType ids of the controlled vehicles
+  std::string visible_roads = "m:";       // first characters of the roads the radar sees
+  std::string sampled_roads = "m";        // ... and of those sampled for the all-vehicle metrics
+  RoadRules roads;
+  std::string arrival_marker;             // an arrived vehicle whose id contains it left at the downstream end
+  double lead_range_m = 250.0;            // SUMO's leader search (the ACC's lead range)
+  double follower_range_m = 60.0;         // "directly behind"
+  int speed_mode_barrier = 0;             // all of SUMO's checks off: the barrier keeps the gap
+  int speed_mode_merge = 31;              // all on
+  int run_seed = 1;
+};
+
+// CPU time (this process) per part, and what was counted.
+struct SumoFleetCost {
+  double sumo_step_s = 0.0;     // libsumo's Simulation::step alone
+  double bookkeeping_s = 0.0;   // departures, arrivals, collisions, teleports
+  double fetch_s = 0.0;         // every vehicle's getters
+  double neighbours_s = 0.0;    // SUMO's leader/follower of the controlled vehicles
+  double fleet_s = 0.0;         // radar model, pipelines, the controlled vehicles' metrics
+  double command_s = 0.0;       // setSpeed, speed modes
+  double metrics_fetch_s = 0.0; // the getters on sample steps without controlled vehicles
+  std::uint64_t steps = 0, control_steps = 0, fetched_vehicle_steps = 0, controlled_vehicle_steps = 0;
+};
+
+struct SumoFleetCounts {
+  std::uint64_t collisions = 0, teleports = 0, arrived = 0, arrived_end = 0;
+  double travel_time_sum_s = 0.0;  // departed and arrived within the run
+  std::uint64_t travel_time_n = 0;
+};
+
+class SumoFleetRun {
+ public:
+  // Starts SUMO (one run per process: libsumo is a singleton) and reads the lane geometry.
+  explicit SumoFleetRun(SumoFleetConfig config);
+  ~SumoFleetRun();  // close()
+  // Ends SUMO (idempotent); a closed run refuses advance() and control().
+  void close();
+  SumoFleetRun(const SumoFleetRun&) = delete;
+  SumoFleetRun& operator=(const SumoFleetRun&) = delete;
+
+  void setGantries(std::vector<double> gantry_x_m) { fleet_.setGantries(std::move(gantry_x_m)); }
+
+  // One SUMO step and its departures (registered; controlled: speed mode barrier), arrivals,
+  // collisions and teleports. Returns SUMO's time after it (s from --begin).
+  double advance();
+
+  // A controlled vehicle's command and, with keep_states, its state in the step.
+  struct Controlled {
+    int id;
+    double x_m, speed_mps;  // now
+    const middleway_sim::Fleet::Command* command;
+  };
+  // The step's control: every vehicle's state, the controlled vehicles' neighbours, the fleet
+  // step at stamp_s with limits_mps (per gantry, NaN: none), the commands (the driver's
+  // takeover: SUMO's own driver model). With sample, sampleX/sampleV hold the vehicles on the
+  // sampled roads afterwards.
+  void control(double stamp_s, const std::vector<double>& limits_mps, bool sample, bool keep_states);
+
+  bool anyControlled() const { return controlled_now_ > 0; }
+  const std::vector<Controlled>& controlled() const { return controlled_out_; }
+  const std::vector<double>& sampleX() const { return sample_x_; }
+  const std::vector<double>& sampleV() const { return sample_v_; }
+  const std::string& name(int id) const { return names_[std::size_t(id)]; }
+  bool isDriver(int id) const;
+  const middleway_sim::Fleet& fleet() const { return fleet_; }
+  const SumoFleetCost& cost() const { return cost_; }
+  const SumoFleetCounts& counts() const { return counts_; }
+  // The last step's collisions (libsumo's records) for diagnostics.
+  struct Collision {
+    std::string collider, victim, collider_type, victim_type, type, lane;
+    double collider_speed_mps, victim_speed_mps, pos_m;
+  };
+  const std::vector<Collision>& lastCollisions() const { return last_collisions_; }
+
+ private:
+  struct Vehicle {
+    int id;
+    bool controlled;
+    std::string destination;  // the route's last edge (controlled only)
+    double depart_s;
+  };
+  SumoFleetConfig config_;
+  middleway_sim::Fleet fleet_;
+  std::unordered_map<std::string, Vehicle> vehicles_;  // in the network now
+  std::vector<std::string> names_;                     // by fleet id
+  int controlled_now_ = 0;
+  bool open_ = true;
+  double t_s_ = 0.0;
+  // scratch of a step
+  std::vector<std::string> ids_;
+  std::vector<middleway_sim::FleetTrafficVehicle> traffic_;
+  std::vector<middleway_sim::FleetControlledInput> inputs_;
+  std::vector<int> traffic_of_id_;  // fleet id -> index in traffic_, -1 when absent
+  std::vector<std::string> roads_;  // by traffic index
+  std::vector<middleway_sim::Fleet::Command> commands_;
+  std::vector<Controlled> controlled_out_;
+  std::vector<double> sample_x_, sample_v_;
+  std::unordered_set<int> sumo_checks_;  // fleet ids in speed mode merge
+  std::vector<Collision> last_collisions_;
+  SumoFleetCost cost_;
+  SumoFleetCounts counts_;
+};
+
+}  // namespace middleway_sumo

@@ -1,0 +1,233 @@
+#include "middleway_sumo/core/sumo_fleet.h"
+
+#include <libsumo/libsumo.h>
+#include <zlib.h>
+
+#include <atomic>
+#include <cmath>
+#include <ctime>
+#include <stdexcept>
+
+namespace middleway_sumo {
+
+namespace ms = middleway_sim;
+
+namespace {
+
+// libsumo is one simulation per process.
+std::atomic<bool> g_open{false};
+
+double cpuNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+bool startsWithOneOf(const std::string& road, const std::string& first_chars) {
+  return !road.empty() && first_chars.find(road[0]) != std::string::npos;
+}
+
+// Starts SUMO and fills the fleet's lane geometry from the network.
+SumoFleetConfig started(SumoFleetConfig c) {
+  if (g_open.exchange(true)) throw std::runtime_error("SumoFleetRun: a SUMO run is already open in this process");
+  try {
+    libsumo::Simulation::start(c.sumo_args);
+    c.fleet.sim_lane_width_m = libsumo::Lane::getWidth(c.leftmost_lane);
+    const libsumo::TraCIPositionVector shape = libsumo::Lane::getShape(c.leftmost_lane);
+    if (shape.value.empty()) throw std::runtime_error("lane '" + c.leftmost_lane + "' has no shape");
+    c.fleet.leftmost_lane_y_m = shape.value.front().y;
+  } catch (...) {
+    if (libsumo::Simulation::isLoaded()) libsumo::Simulation::close();
+    g_open = false;
+    throw;
+  }
+  return c;
+}
+
+ms::Fleet fleetOrClose(const SumoFleetConfig& c) {
+  try {
+    return ms::Fleet(c.fleet);
+  } catch (...) {
+    libsumo::Simulation::close();
+    g_open = false;
+    throw;
+  }
+}
+
+}  // namespace
+
+bool sumoChecksWanted(const RoadRules& rules, const std::string& road, int model_lane, const std::string& destination) {
+  if (rules.acceleration_edges.count(road) && model_lane > rules.main_lanes) return true;
+  const auto e = rules.exit_of.find(road);
+  return e != rules.exit_of.end() && e->second == destination;
+}
+
+unsigned radarSeed(int run_seed, const std::string& vehicle_id) {
+  const std::string key = std::to_string(run_seed) + "/" + vehicle_id;
+  return unsigned(crc32(0L, reinterpret_cast<const Bytef*>(key.data()), uInt(key.size())));
+}
+
+SumoFleetRun::SumoFleetRun(SumoFleetConfig config)
+    : config_(started(std::move(config))), fleet_(fleetOrClose(config_)) {}
+
+SumoFleetRun::~SumoFleetRun() {
+  try {
+    close();
+  } catch (...) {
+    // closing at the end of a failed run: nothing left to report
+  }
+}
+
+void SumoFleetRun::close() {
+  if (!open_) return;
+  open_ = false;
+  g_open = false;
+  if (libsumo::Simulation::isLoaded()) libsumo::Simulation::close();
+}
+
+bool SumoFleetRun::isDriver(int id) const {
+  for (const auto& c : commands_)
+    if (c.id == id) return c.driver;
+  return false;
+}
+
+double SumoFleetRun::advance() {
+  if (!open_) throw std::runtime_error("SumoFleetRun: advance() after close()");
+  const double c0 = cpuNow();
+  libsumo::Simulation::step();
+  const double c1 = cpuNow();
+  t_s_ = libsumo::Simulation::getTime();
+  for (const std::string& vid : libsumo::Simulation::getDepartedIDList()) {
+    const bool ctl = libsumo::Vehicle::getTypeID(vid).rfind(config_.controlled_type_prefix, 0) == 0;
+    Vehicle v;
+    v.controlled = ctl;
+    v.depart_s = t_s_;
+    if (ctl) {
+      const std::vector<std::string> route = libsumo::Vehicle::getRoute(vid);
+      v.destination = route.empty() ? std::string() : route.back();
+      libsumo::Vehicle::setSpeedMode(vid, config_.speed_mode_barrier);
+      ++controlled_now_;
+    }
+    v.id = fleet_.addVehicle(libsumo::Vehicle::getLength(vid), ctl, radarSeed(config_.run_seed, vid));
+    names_.push_back(vid);
+    traffic_of_id_.push_back(-1);
+    vehicles_[vid] = std::move(v);
+  }
+  for (const std::string& vid : libsumo::Simulation::getArrivedIDList()) {
+    ++counts_.arrived;
+    if (!config_.arrival_marker.empty() && vid.find(config_.arrival_marker) != std::string::npos) ++counts_.arrived_end;
+    const auto it = vehicles_.find(vid);
+    if (it == vehicles_.end()) continue;
+    counts_.travel_time_sum_s += t_s_ - it->second.depart_s;
+    ++counts_.travel_time_n;
+    if (it->second.controlled) {
+      fleet_.removeControlled(it->second.id);
+      sumo_checks_.erase(it->second.id);
+      --controlled_now_;
+    }
+    vehicles_.erase(it);
+  }
+  last_collisions_.clear();
+  for (const libsumo::TraCICollision& c : libsumo::Simulation::getCollisions())
+    last_collisions_.push_back({c.collider, c.victim, c.colliderType, c.victimType, c.type, c.lane, c.colliderSpeed,
+                                c.victimSpeed, c.pos});
+  counts_.collisions += last_collisions_.size();
+  counts_.teleports += std::uint64_t(libsumo::Simulation::getStartingTeleportNumber());
+  cost_.sumo_step_s += c1 - c0;
+  cost_.bookkeeping_s += cpuNow() - c1;
+  ++cost_.steps;
+  return t_s_;
+}
+
+void SumoFleetRun::control(double stamp_s, const std::vector<double>& limits_mps, bool sample, bool keep_states) {
+  if (!open_) throw std::runtime_error("SumoFleetRun: control() after close()");
+  const double c0 = cpuNow();
+  for (const auto& t : traffic_) traffic_of_id_[std::size_t(t.id)] = -1;
+  traffic_.clear();
+  roads_.clear();
+  inputs_.clear();
+  sample_x_.clear();
+  sample_v_.clear();
+  controlled_out_.clear();
+  ids_ = libsumo::Vehicle::getIDList();
+  for (const std::string& vid : ids_) {
+    const auto it = vehicles_.find(vid);
+    if (it == vehicles_.end()) continue;  // not departed in this run's records
+    const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(vid);
+    ms::FleetTrafficVehicle t;
+    t.id = it->second.id;
+    t.x_m = p.x;
+    t.y_m = p.y;
+    t.speed_mps = libsumo::Vehicle::getSpeed(vid);
+    t.accel_mps2 = std::nan("");  // read below where the fleet uses it: a controlled vehicle's follower
+    roads_.push_back(libsumo::Vehicle::getRoadID(vid));
+    const std::string& road = roads_.back();
+    t.radar_visible = startsWithOneOf(road, config_.visible_roads);
+    if (sample && startsWithOneOf(road, config_.sampled_roads)) {
+      sample_x_.push_back(t.x_m);
+      sample_v_.push_back(t.speed_mps);
+    }
+    traffic_of_id_[std::size_t(t.id)] = int(traffic_.size());
+    if (it->second.controlled) {
+      ms::FleetControlledInput in;
+      in.traffic_index = int(traffic_.size());
+      inputs_.push_back(in);
+    }
+    traffic_.push_back(t);
+  }
+  const double c1 = cpuNow();
+  // SUMO's leader (within the ACC's lead range) and follower (and its acceleration) of each
+  // controlled vehicle
+  for (ms::FleetControlledInput& in : inputs_) {
+    const std::string& vid = names_[std::size_t(traffic_[std::size_t(in.traffic_index)].id)];
+    const std::pair<std::string, double> lead = libsumo::Vehicle::getLeader(vid, config_.lead_range_m);
+    if (!lead.first.empty()) {
+      in.leader_valid = true;
+      in.leader_gap_m = lead.second;
+      const auto l = vehicles_.find(lead.first);
+      in.leader_index = l == vehicles_.end() ? -1 : traffic_of_id_[std::size_t(l->second.id)];
+      if (in.leader_index < 0) in.leader_speed_mps = libsumo::Vehicle::getSpeed(lead.first);
+    }
+    const std::pair<std::string, double> fol = libsumo::Vehicle::getFollower(vid, config_.follower_range_m);
+    if (!fol.first.empty()) {
+      const auto f = vehicles_.find(fol.first);
+      if (f != vehicles_.end()) in.follower_index = traffic_of_id_[std::size_t(f->second.id)];
+      if (in.follower_index >= 0)
+        traffic_[std::size_t(in.follower_index)].accel_mps2 = libsumo::Vehicle::getAcceleration(fol.first);
+    }
+  }
+  const double c2 = cpuNow();
+  commands_ = fleet_.step(stamp_s, traffic_, inputs_, limits_mps, keep_states);
+  const double c3 = cpuNow();
+  std::unordered_set<int> checks;
+  for (const ms::Fleet::Command& c : commands_) {
+    const int ti = traffic_of_id_[std::size_t(c.id)];
+    const std::string& vid = names_[std::size_t(c.id)];
+    libsumo::Vehicle::setSpeed(vid, c.driver ? -1.0 : c.speed_mps);  // -1: SUMO's own driver model
+    const ms::FleetTrafficVehicle& t = traffic_[std::size_t(ti)];
+    if (c.driver || sumoChecksWanted(config_.roads, roads_[std::size_t(ti)], fleet_.laneOf(t.y_m),
+                                     vehicles_.at(vid).destination))
+      checks.insert(c.id);
+    controlled_out_.push_back({c.id, t.x_m, t.speed_mps, &c});
+  }
+  for (const int id : checks)
+    if (!sumo_checks_.count(id)) libsumo::Vehicle::setSpeedMode(names_[std::size_t(id)], config_.speed_mode_merge);
+  for (const int id : sumo_checks_)
+    if (!checks.count(id) && traffic_of_id_[std::size_t(id)] >= 0)
+      libsumo::Vehicle::setSpeedMode(names_[std::size_t(id)], config_.speed_mode_barrier);
+  sumo_checks_.swap(checks);
+  const double c4 = cpuNow();
+  if (inputs_.empty()) {
+    cost_.metrics_fetch_s += c1 - c0;
+  } else {
+    cost_.fetch_s += c1 - c0;
+    cost_.neighbours_s += c2 - c1;
+    cost_.fleet_s += c3 - c2;
+    cost_.command_s += c4 - c3;
+    ++cost_.control_steps;
+    cost_.fetched_vehicle_steps += traffic_.size();
+    cost_.controlled_vehicle_steps += inputs_.size();
+  }
+}
+
+}  // namespace middleway_sumo
