@@ -19,13 +19,19 @@ import os, signal, socket, subprocess, sys, time
 
 install = os.environ["MW_INSTALL_DIR"]
 failures = []
-for pkg in ["middleway_common", "can_to_ros", "gps2vsl", "middleway_controller", "vsl_viz", "middleway_sim"]:
+for pkg in ["middleway_common", "can_to_ros", "gps2vsl", "middleway_controller", "vsl_viz", "middleway_sim",
+            "middleway_sumo"]:
     path = subprocess.run(["rospack", "find", pkg], capture_output=True, text=True).stdout.strip()
     if not path.startswith(install + "/share/"):
         failures.append(f"rospack find {pkg} -> {path!r}, not in the install space")
 launch = os.path.join(install, "share", "middleway_common", "launch", "vehicle.launch")
 if not os.path.isfile(launch):
     failures.append(f"{launch} is not installed")
+# middleway_sumo's C++ run loads from the install space and finds libsumocpp (in the venv)
+r = subprocess.run([sys.executable, "-c", "import middleway_sumo.sumo_fleet as m; print(m.__file__, m.radar_seed(1, 'a'))"],
+                   capture_output=True, text=True)
+if r.returncode != 0 or not r.stdout.startswith(install + "/"):
+    failures.append(f"middleway_sumo.sumo_fleet from the install space: {r.stdout.strip()} {r.stderr.strip()[-500:]}")
 if failures:
     print("\n".join(failures)); sys.exit(1)
 

@@ -55,6 +55,11 @@ if(NOT MW_SANITIZE)
   set_target_properties(${PROJECT_NAME}_py PROPERTIES OUTPUT_NAME sumo_fleet PREFIX ""
     SUFFIX ".${Python3_SOABI}${CMAKE_SHARED_MODULE_SUFFIX}" CXX_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+  # Installed, both find libsumocpp in the venv (the install space's setup.bash puts only its
+  # own lib folder on the library path).
+  get_target_property(mw_sumocpp SUMO::libsumocpp IMPORTED_LOCATION_RELEASE)
+  get_filename_component(mw_sumocpp_dir "${mw_sumocpp}" DIRECTORY)
+  set_target_properties(${PROJECT_NAME}_core ${PROJECT_NAME}_py PROPERTIES INSTALL_RPATH "${mw_sumocpp_dir}")
   install(TARGETS ${PROJECT_NAME}_core
           ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
           LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

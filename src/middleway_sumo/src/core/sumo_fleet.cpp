@@ -85,12 +85,6 @@ void SumoFleetRun::close() {
   if (libsumo::Simulation::isLoaded()) libsumo::Simulation::close();
 }
 
-bool SumoFleetRun::isDriver(int id) const {
-  for (const auto& c : commands_)
-    if (c.id == id) return c.driver;
-  return false;
-}
-
 double SumoFleetRun::advance() {
   if (!open_) throw std::runtime_error("SumoFleetRun: advance() after close()");
   const double c0 = cpuNow();

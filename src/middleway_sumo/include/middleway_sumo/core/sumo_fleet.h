@@ -102,7 +102,6 @@ class SumoFleetRun {
   const std::vector<double>& sampleX() const { return sample_x_; }
   const std::vector<double>& sampleV() const { return sample_v_; }
   const std::string& name(int id) const { return names_[std::size_t(id)]; }
-  bool isDriver(int id) const;
   const middleway_sim::Fleet& fleet() const { return fleet_; }
   const SumoFleetCost& cost() const { return cost_; }
   const SumoFleetCounts& counts() const { return counts_; }
