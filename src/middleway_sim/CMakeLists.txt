@@ -37,7 +37,6 @@ include_directories(SYSTEM ${GeographicLib_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
 # The RAV4 radar model alone (no GPS, CAN or feed code, so no libcurl), for the core and the fleet.
 add_library(${PROJECT_NAME}_radar src/core/radar_model.cpp)
 target_compile_options(${PROJECT_NAME}_radar PRIVATE -Wall -Wextra)
-target_link_options(${PROJECT_NAME}_radar PRIVATE -Wl,--no-undefined)
 
 add_library(${PROJECT_NAME}_core
   src/core/can_emitter.cpp
@@ -61,7 +60,12 @@ target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 # OpenLDAP, and Debian's (the core's, through gps2vsl) must not share a link group with those.
 add_library(${PROJECT_NAME}_fleet src/core/fleet.cpp)
 target_link_libraries(${PROJECT_NAME}_fleet PUBLIC ${PROJECT_NAME}_radar ${middleway_controller_LIBRARIES})
-target_link_options(${PROJECT_NAME}_fleet PRIVATE -Wl,--no-undefined)
+# Every symbol resolved at link time (not in the sanitizer build: its runtime comes with the
+# executables).
+if(NOT MW_SANITIZE)
+  target_link_options(${PROJECT_NAME}_radar PRIVATE -Wl,--no-undefined)
+  target_link_options(${PROJECT_NAME}_fleet PRIVATE -Wl,--no-undefined)
+endif()
 target_compile_options(${PROJECT_NAME}_fleet PRIVATE -Wall -Wextra)
 
 add_executable(derive_vsl_schedule src/tools/derive_vsl_schedule.cpp)
