@@ -2,9 +2,9 @@
 MiddlewayPipeline at 10 Hz. Returns the run's metrics (one table row).
 
 The per-step work is C++ (middleway_sumo.sumo_fleet, core/sumo_fleet.h): libsumo's C++ API
-steps SUMO, registers departures and arrivals, reads every vehicle's position, speed,
-acceleration and road with libsumo's getters and each controlled vehicle's SUMO leader and
-follower, runs middleway_sim's fleet (each controlled vehicle's radar view by middleway_sim's
+steps SUMO, registers departures and arrivals, reads every vehicle's position, speed and road
+with libsumo's getters and each controlled vehicle's SUMO leader and follower (and that
+follower's acceleration), runs middleway_sim's fleet (each controlled vehicle's radar view by middleway_sim's
 RadarModel, lead, posted limit, MiddlewayPipeline cycle, metrics) and sends the commands.
 Python calls it twice per step (advance, control) and keeps the 1 Hz all-vehicle metrics."""
 import bisect
