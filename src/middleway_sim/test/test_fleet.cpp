@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "middleway_sim/core/fleet.h"
@@ -188,4 +189,39 @@ TEST(Fleet, RefusesABadDriverReactionTime) {
     cfg.driver_reaction_s = bad;
     EXPECT_THROW(Fleet{cfg}, std::invalid_argument) << bad;
   }
+}
+
+// Every numeric parameter: NaN, both infinities and a value just outside its range stop the
+// fleet with a message naming the parameter; the defaults are accepted.
+TEST(Fleet, RefusesEveryBadNumericParameter) {
+  struct Case {
+    const char* name;
+    double FleetConfig::*field;
+    double outside;
+  };
+  const Case cases[] = {{"sim_lane_width_m", &FleetConfig::sim_lane_width_m, 0.4},
+                        {"set_speed_mps", &FleetConfig::set_speed_mps, -0.1},
+                        {"step_s", &FleetConfig::step_s, 1.5},
+                        {"radar_period_s", &FleetConfig::radar_period_s, 0.2},  // above the 0.1 s step
+                        {"min_gap_m", &FleetConfig::min_gap_m, -0.1},
+                        {"paper_rule_tol_mps", &FleetConfig::paper_rule_tol_mps, 5.1},
+                        {"hard_brake_mps2", &FleetConfig::hard_brake_mps2, 0.1},
+                        {"headway_min_speed_mps", &FleetConfig::headway_min_speed_mps, -1.0},
+                        {"driver_reaction_s", &FleetConfig::driver_reaction_s, 10.5}};
+  EXPECT_NO_THROW(Fleet{FleetConfig{}});
+  for (const Case& c : cases) {
+    for (const double bad : {std::nan(""), double(INFINITY), -double(INFINITY), c.outside}) {
+      FleetConfig cfg;
+      cfg.*c.field = bad;
+      try {
+        Fleet f(cfg);
+        ADD_FAILURE() << c.name << " = " << bad << " accepted";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(c.name), std::string::npos) << e.what();
+      }
+    }
+  }
+  FleetConfig cfg;
+  cfg.leftmost_lane_y_m = std::nan("");
+  EXPECT_THROW(Fleet{cfg}, std::invalid_argument);
 }

@@ -189,6 +189,31 @@ class MergeModes(unittest.TestCase):
         self.assertEqual((S.SPEED_MODE_MERGE, S.SPEED_MODE_BARRIER), (31, 0))
 
 
+class RunRefusesBadParameters(unittest.TestCase):
+    """The C++ run checks its own numbers before it starts SUMO (NaN, infinities, out of range:
+    a ValueError naming the parameter) and the fleet's through middleway_sim's Fleet."""
+
+    def test_refusals(self):
+        import math
+        from middleway_sumo.core import env
+        env.setup()
+        from middleway_sumo.core import simulation as S
+        from middleway_sumo.sumo_fleet import Run
+        ok = dict(sumo_args=["sumo"], leftmost_lane="none", drive_mode=0, set_speed_mps=S.SET_SPEED_MPS,
+                  step_s=S.STEP_S, radar_period_s=S.RADAR_PERIOD_S, min_gap_m=S.MIN_GAP_M,
+                  paper_rule_tol_mps=S.PAPER_RULE_TOL_MPS, hard_brake_mps2=S.HARD_BRAKE_MPS2,
+                  headway_min_speed_mps=S.HEADWAY_MIN_SPEED_MPS, lead_range_m=250.0,
+                  follower_range_m=S.FOLLOWER_RANGE_M)
+        bad = [("lead_range_m", math.nan), ("lead_range_m", math.inf), ("lead_range_m", 0.0),
+               ("follower_range_m", -math.inf), ("follower_range_m", 2000.0), ("main_lanes", 0),
+               ("speed_mode_barrier", 64), ("speed_mode_merge", -1), ("step_s", math.nan),
+               ("set_speed_mps", math.inf), ("driver_reaction_s", -1.0)]
+        for name, value in bad:
+            with self.assertRaises(ValueError, msg="%s = %r" % (name, value)) as cm:
+                Run(**dict(ok, **{name: value}))
+            self.assertIn(name, str(cm.exception))
+
+
 class RadarSeed(unittest.TestCase):
     """A controlled vehicle's radar seed is CRC-32 of "<seed>/<id>" (README), computed in C++ by
     zlib; here against a bitwise CRC-32 (reflected polynomial 0xEDB88320, init and final xor

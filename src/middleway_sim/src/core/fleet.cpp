@@ -9,14 +9,31 @@ namespace middleway_sim {
 
 namespace mc = middleway_controller;
 
+namespace {
+
+// A parameter outside [lo, hi] (NaN and infinities included) stops the fleet, naming it.
+void requireIn(const char* name, double v, double lo, double hi) {
+  if (!(v >= lo && v <= hi))
+    throw std::invalid_argument(std::string("fleet: ") + name + " must be in [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "], got " + std::to_string(v));
+}
+
+}  // namespace
+
 Fleet::Fleet(const FleetConfig& config) : config_(config) {
   const middleway::ParamCheck check = config.pipeline.validate();
   if (!check.ok()) throw std::invalid_argument("invalid pipeline config: " + check.message());
-  if (!(config.sim_lane_width_m > 0.0) || !std::isfinite(config.leftmost_lane_y_m))
-    throw std::invalid_argument("fleet: the simulator's lane width must be > 0 and its leftmost lane finite");
-  if (!(config.driver_reaction_s >= 0.0 && config.driver_reaction_s <= 10.0))
-    throw std::invalid_argument("fleet: driver_reaction_s must be in [0, 10] s, got " +
-                                std::to_string(config.driver_reaction_s));
+  requireIn("sim_lane_width_m", config.sim_lane_width_m, 0.5, 10.0);
+  if (!std::isfinite(config.leftmost_lane_y_m))
+    throw std::invalid_argument("fleet: leftmost_lane_y_m must be finite");
+  requireIn("set_speed_mps", config.set_speed_mps, 0.0, 70.0);
+  requireIn("step_s", config.step_s, 1e-3, 1.0);
+  requireIn("radar_period_s", config.radar_period_s, 1e-3, config.step_s);
+  requireIn("min_gap_m", config.min_gap_m, 0.0, 20.0);
+  requireIn("paper_rule_tol_mps", config.paper_rule_tol_mps, 0.0, 5.0);
+  requireIn("hard_brake_mps2", config.hard_brake_mps2, -20.0, 0.0);
+  requireIn("headway_min_speed_mps", config.headway_min_speed_mps, 0.0, 10.0);
+  requireIn("driver_reaction_s", config.driver_reaction_s, 0.0, 10.0);
 }
 
 int Fleet::addVehicle(double length_m, bool controlled, unsigned radar_seed) {
