@@ -1,5 +1,7 @@
 #include "middleway_sim/core/fleet.h"
 
+#include "middleway_common/param_check.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -9,31 +11,21 @@ namespace middleway_sim {
 
 namespace mc = middleway_controller;
 
-namespace {
-
-// A parameter outside [lo, hi] (NaN and infinities included) stops the fleet, naming it.
-void requireIn(const char* name, double v, double lo, double hi) {
-  if (!(v >= lo && v <= hi))
-    throw std::invalid_argument(std::string("fleet: ") + name + " must be in [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "], got " + std::to_string(v));
-}
-
-}  // namespace
-
 Fleet::Fleet(const FleetConfig& config) : config_(config) {
   const middleway::ParamCheck check = config.pipeline.validate();
   if (!check.ok()) throw std::invalid_argument("invalid pipeline config: " + check.message());
-  requireIn("sim_lane_width_m", config.sim_lane_width_m, 0.5, 10.0);
-  if (!std::isfinite(config.leftmost_lane_y_m))
-    throw std::invalid_argument("fleet: leftmost_lane_y_m must be finite");
-  requireIn("set_speed_mps", config.set_speed_mps, 0.0, 70.0);
-  requireIn("step_s", config.step_s, 1e-3, 1.0);
-  requireIn("radar_period_s", config.radar_period_s, 1e-3, config.step_s);
-  requireIn("min_gap_m", config.min_gap_m, 0.0, 20.0);
-  requireIn("paper_rule_tol_mps", config.paper_rule_tol_mps, 0.0, 5.0);
-  requireIn("hard_brake_mps2", config.hard_brake_mps2, -20.0, 0.0);
-  requireIn("headway_min_speed_mps", config.headway_min_speed_mps, 0.0, 10.0);
-  requireIn("driver_reaction_s", config.driver_reaction_s, 0.0, 10.0);
+  middleway::ParamCheck own;
+  own.range("sim_lane_width_m", config.sim_lane_width_m, 0.5, 10.0)
+      .finite("leftmost_lane_y_m", config.leftmost_lane_y_m)
+      .range("set_speed_mps", config.set_speed_mps, 0.0, 70.0)
+      .range("step_s", config.step_s, 1e-3, 1.0)
+      .range("radar_period_s", config.radar_period_s, 1e-3, std::isfinite(config.step_s) ? config.step_s : 1.0)
+      .range("min_gap_m", config.min_gap_m, 0.0, 20.0)
+      .range("paper_rule_tol_mps", config.paper_rule_tol_mps, 0.0, 5.0)
+      .range("hard_brake_mps2", config.hard_brake_mps2, -20.0, 0.0)
+      .range("headway_min_speed_mps", config.headway_min_speed_mps, 0.0, 10.0)
+      .range("driver_reaction_s", config.driver_reaction_s, 0.0, 10.0);
+  if (!own.ok()) throw std::invalid_argument("fleet: " + own.message());
 }
 
 int Fleet::addVehicle(double length_m, bool controlled, unsigned radar_seed) {

@@ -1,5 +1,7 @@
 #include "middleway_sumo/core/sumo_fleet.h"
 
+#include "middleway_common/param_check.h"
+
 #include <libsumo/libsumo.h>
 #include <zlib.h>
 
@@ -27,20 +29,16 @@ bool startsWithOneOf(const std::string& road, const std::string& first_chars) {
   return !road.empty() && first_chars.find(road[0]) != std::string::npos;
 }
 
-void requireIn(const char* name, double v, double lo, double hi) {
-  if (!(v >= lo && v <= hi))
-    throw std::invalid_argument(std::string("SumoFleetRun: ") + name + " must be in [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "], got " + std::to_string(v));
-}
-
 // Checks every parameter (before SUMO starts, so a bad one starts nothing), starts SUMO and
 // fills the fleet's lane geometry from the network.
 SumoFleetConfig started(SumoFleetConfig c) {
-  requireIn("lead_range_m", c.lead_range_m, 1.0, 1000.0);
-  requireIn("follower_range_m", c.follower_range_m, 1.0, 1000.0);
-  requireIn("main_lanes", c.roads.main_lanes, 1, 10);
-  requireIn("speed_mode_barrier", c.speed_mode_barrier, 0, 63);  // SUMO's speed mode: 6 bits
-  requireIn("speed_mode_merge", c.speed_mode_merge, 0, 63);
+  middleway::ParamCheck check;
+  check.range("lead_range_m", c.lead_range_m, 1.0, 1000.0)
+      .range("follower_range_m", c.follower_range_m, 1.0, 1000.0)
+      .integer("main_lanes", c.roads.main_lanes, 1, 10)
+      .integer("speed_mode_barrier", c.speed_mode_barrier, 0, 63)  // SUMO's speed mode: 6 bits
+      .integer("speed_mode_merge", c.speed_mode_merge, 0, 63);
+  if (!check.ok()) throw std::invalid_argument("SumoFleetRun: " + check.message());
   ms::Fleet{c.fleet};  // the fleet's own checks (the lane geometry is refilled from SUMO below)
   if (g_open.exchange(true)) throw std::runtime_error("SumoFleetRun: a SUMO run is already open in this process");
   try {
