@@ -9,7 +9,6 @@ posted limit is V_GR_MPH everywhere; the drivers' set speed is 32 m/s.
 Variants: "ahead": only those HUMANS, who pull away (the traffic ahead leaves the radar);
 "alongside": in addition a steady stream of fast human vehicles (SIDE_FLOW_VEH_H per lane in
 the three left lanes, no lane changes) passes the string for the whole run."""
-import math
 import os
 import subprocess
 
