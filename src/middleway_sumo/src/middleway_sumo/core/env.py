@@ -1,4 +1,5 @@
-"""Makes the project venv's SUMO (libsumo) and Ray importable from the ROS python (/usr/bin/python3).
+"""Finds the project venv's SUMO (the eclipse-sumo wheel: its binaries, and the libsumocpp that
+the C++ run links) and makes its Ray importable from the ROS python (/usr/bin/python3).
 
 Both are the same CPython 3.11, so the venv's site-packages can be appended to sys.path (after
 the system's, so ROS and Debian's numpy/matplotlib keep precedence). PYTHONPATH is set too,
@@ -17,7 +18,7 @@ def venv_site_packages():
     candidates += [p / ".venv" for p in here.parents]
     for venv in candidates:
         site = venv / "lib" / ("python%d.%d" % sys.version_info[:2]) / "site-packages"
-        if (site / "libsumo").is_dir():
+        if (site / "sumo" / "bin" / "sumo").is_file():
             return site.resolve()
     return None
 
@@ -25,8 +26,8 @@ def venv_site_packages():
 def setup():
     site = venv_site_packages()
     if site is None:
-        raise RuntimeError("libsumo not found: install requirements.txt into the project venv (.venv) "
-                           "or set MW_VENV")
+        raise RuntimeError("SUMO (eclipse-sumo) not found: install requirements.txt into the project venv "
+                           "(.venv, scripts/setup.sh) or set MW_VENV")
     if str(site) not in sys.path:
         sys.path.append(str(site))
     paths = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
