@@ -225,3 +225,83 @@ TEST(Fleet, RefusesEveryBadNumericParameter) {
   cfg.leftmost_lane_y_m = std::nan("");
   EXPECT_THROW(Fleet{cfg}, std::invalid_argument);
 }
+
+// The ACC's lead: SUMO's leader (searched along the route), unless the radar has a different
+// vehicle nearer in the ego's lane (the off-ramp diverge: the through vehicle ahead). Hand
+// calculations: gap = x - length - ego x (front bumpers at x), SUMO's gap + the 2.5 m minGap.
+namespace {
+struct LeadCase {
+  Fleet fleet{FleetConfig{}};
+  int ego = -1;
+  LeadCase() {
+    ego = fleet.addVehicle(4.6, true, 21);
+    fleet.setGantries({50.0});
+  }
+  // one step: the ego at x = 100 m, 25 m/s, lane 2; `others` given with their ids
+  middleway_controller::PipelineState step(const std::vector<FleetTrafficVehicle>& others, const FleetControlledInput& sumo) {
+    std::vector<FleetTrafficVehicle> traffic{veh(ego, 100.0, 2, 25.0)};
+    traffic.insert(traffic.end(), others.begin(), others.end());
+    FleetControlledInput c = sumo;
+    c.traffic_index = 0;
+    return *fleet.step(0.0, traffic, {c}, {24.0}, true).at(0).state;
+  }
+};
+FleetControlledInput noSumoLeader() { return FleetControlledInput{}; }
+FleetControlledInput sumoLeader(int traffic_index, double gap_m) {
+  FleetControlledInput c;
+  c.leader_valid = true;
+  c.leader_index = traffic_index;
+  c.leader_gap_m = gap_m;
+  return c;
+}
+}  // namespace
+
+TEST(Fleet, LeadIsTheThroughVehicleAheadWhereSumosLeaderIsMissing) {
+  LeadCase r;
+  const int through = r.fleet.addVehicle(4.8, false, 0);
+  // rear bumper 30 m ahead, standing, in the ego's lane; SUMO reports no leader
+  const auto st = r.step({veh(through, 100.0 + 30.0 + 4.8, 2, 0.0)}, noSumoLeader());
+  ASSERT_TRUE(st.lead_valid);
+  EXPECT_NEAR(st.gap_m, 30.0, 1e-9);
+  EXPECT_NEAR(st.v_lead_mps, 0.0, 1e-9);
+  EXPECT_NEAR(r.fleet.metrics().min_gap_m, 30.0, 1e-9);
+  EXPECT_EQ(r.fleet.metrics().radar_lead_steps, 1u);
+}
+
+TEST(Fleet, LeadIsTheNearerOfSumosLeaderAndTheRadars) {
+  {  // SUMO's leader 47.5 + 2.5 = 50 m ahead, a different vehicle 30 m ahead in the lane: 30 m
+    LeadCase r;
+    const int far = r.fleet.addVehicle(4.8, false, 0);
+    const int near = r.fleet.addVehicle(4.8, false, 0);
+    const auto st = r.step({veh(far, 100.0 + 50.0 + 4.8, 2, 20.0), veh(near, 100.0 + 30.0 + 4.8, 2, 10.0)},
+                           sumoLeader(1, 47.5));
+    ASSERT_TRUE(st.lead_valid);
+    EXPECT_NEAR(st.gap_m, 30.0, 1e-9);
+    EXPECT_NEAR(st.v_lead_mps, 10.0, 1e-9);
+  }
+  {  // the same vehicle in both: SUMO's gap (20 + 2.5), not the radar's 22
+    LeadCase r;
+    const int lead = r.fleet.addVehicle(4.8, false, 0);
+    const auto st = r.step({veh(lead, 100.0 + 22.0 + 4.8, 2, 20.0)}, sumoLeader(1, 20.0));
+    ASSERT_TRUE(st.lead_valid);
+    EXPECT_NEAR(st.gap_m, 22.5, 1e-9);
+    EXPECT_EQ(r.fleet.metrics().radar_lead_steps, 0u);
+  }
+  {  // nearer, but in the adjacent lane, on a ramp (not radar-visible) or beyond the lead's
+     // 250 m range: SUMO's leader, or none
+    LeadCase r;
+    const int lead = r.fleet.addVehicle(4.8, false, 0);
+    const int side = r.fleet.addVehicle(4.8, false, 0);
+    const int ramp = r.fleet.addVehicle(4.8, false, 0);
+    auto st = r.step({veh(lead, 100.0 + 60.0 + 4.8, 2, 20.0), veh(side, 100.0 + 10.0 + 4.8, 3, 20.0),
+                      veh(ramp, 100.0 + 10.0 + 4.8, 2, 20.0, false)},
+                     sumoLeader(1, 57.5));
+    ASSERT_TRUE(st.lead_valid);
+    EXPECT_NEAR(st.gap_m, 60.0, 1e-9);
+    LeadCase r2;
+    const int beyond = r2.fleet.addVehicle(4.8, false, 0);
+    st = r2.step({veh(beyond, 100.0 + 250.5 + 4.8, 2, 20.0)}, noSumoLeader());
+    EXPECT_FALSE(st.lead_valid);
+    EXPECT_EQ(r2.fleet.metrics().radar_lead_steps, 0u);
+  }
+}

@@ -87,9 +87,9 @@ std::vector<Fleet::Command> Fleet::step(double stamp_s, const std::vector<FleetT
   std::sort(order_.begin(), order_.end(), [&](int a, int b) { return traffic[a].x_m < traffic[b].x_m; });
   order_x_.resize(order_.size());
   for (std::size_t j = 0; j < order_.size(); ++j) order_x_[j] = traffic[order_[j]].x_m;
-  // Candidates: front bumper within the radar's range plus the longest vehicle (the model
-  // measures to the rear bumper and drops what is out of range).
-  const double reach_m = config_.radar.max_range_m + max_length_m_;
+  // Candidates: front bumper within the radar's (or the ACC lead's) range plus the longest
+  // vehicle (the model measures to the rear bumper and drops what is out of range).
+  const double reach_m = std::max(config_.radar.max_range_m, config_.radar.lead_max_range_m) + max_length_m_;
 
   std::vector<Command> out;
   out.reserve(controlled.size());
@@ -124,9 +124,24 @@ std::vector<Fleet::Command> Fleet::step(double stamp_s, const std::vector<FleetT
     mc::MiddlewayPipeline& p = cv.pipeline;
     p.addCruise({stamp_s, true, config_.set_speed_mps});
     p.addVsl({stamp_s, vsl_ok, vsl_ok, vsl_ok ? limit : std::nan("")});
-    if (c.leader_valid) {
-      const double lv = c.leader_index >= 0 ? traffic.at(c.leader_index).speed_mps : c.leader_speed_mps;
-      p.addLead({stamp_s, true, c.leader_gap_m + config_.min_gap_m, lv - ego.speed_mps});
+    // The ACC's lead: SUMO's leader, unless the radar has a different vehicle nearer in the
+    // ego's lane. SUMO searches along the vehicle's route, so on an off-ramp's diverge it misses
+    // the through vehicle physically ahead, which the car's radar sees (README "Collisions").
+    const LeadSim radar_lead = cv.radar.lead(view_, ego.x_m, ego.speed_mps, ek.lane);
+    bool lead_valid = c.leader_valid;
+    double lead_gap_m = c.leader_gap_m + config_.min_gap_m;  // bumper to bumper
+    double lead_speed_mps = !c.leader_valid          ? 0.0
+                            : c.leader_index >= 0    ? traffic.at(c.leader_index).speed_mps
+                                                     : c.leader_speed_mps;
+    const int sumo_leader_id = c.leader_valid && c.leader_index >= 0 ? traffic.at(c.leader_index).id : -1;
+    if (radar_lead.valid && radar_lead.vehicle_id != sumo_leader_id && (!lead_valid || radar_lead.distance_m < lead_gap_m)) {
+      lead_valid = true;
+      lead_gap_m = radar_lead.distance_m;
+      lead_speed_mps = ego.speed_mps + radar_lead.rel_speed_mps;
+      ++metrics_.radar_lead_steps;
+    }
+    if (lead_valid) {
+      p.addLead({stamp_s, true, lead_gap_m, lead_speed_mps - ego.speed_mps});
     } else {
       p.addLead({stamp_s, false, 252.0, 0.0});
     }
@@ -178,10 +193,10 @@ std::vector<Fleet::Command> Fleet::step(double stamp_s, const std::vector<FleetT
       }
       if (v <= limit + tol) ++m.ctrl_compliant;
     }
-    if (c.leader_valid) {
-      const double gap = c.leader_gap_m + config_.min_gap_m;  // bumper to bumper
-      m.min_gap_m = std::min(m.min_gap_m, gap);
-      if (ego.speed_mps > config_.headway_min_speed_mps) m.min_headway_s = std::min(m.min_headway_s, gap / ego.speed_mps);
+    if (lead_valid) {
+      m.min_gap_m = std::min(m.min_gap_m, lead_gap_m);
+      if (ego.speed_mps > config_.headway_min_speed_mps)
+        m.min_headway_s = std::min(m.min_headway_s, lead_gap_m / ego.speed_mps);
     }
     if (c.follower_index >= 0) {
       const FleetTrafficVehicle& f = traffic.at(c.follower_index);

@@ -145,6 +145,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
                                d["hard_brakes_behind"] = m.hard_brakes_behind;
                                d["driver_takeovers"] = m.driver_takeovers;
                                d["driver_steps"] = m.driver_steps;
+                               d["radar_lead_steps"] = m.radar_lead_steps;
                                return d;
                              },
                              "the controlled vehicles' per-step metrics (middleway_sim::FleetMetrics)")

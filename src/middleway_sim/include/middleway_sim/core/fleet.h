@@ -71,6 +71,7 @@ struct FleetMetrics {
   std::uint64_t hard_brakes_behind = 0;  // human follower steps below hard_brake_mps2
   std::uint64_t driver_takeovers = 0;    // off-to-on edges of a vehicle's takeover
   std::uint64_t driver_steps = 0;        // controlled vehicle-steps driven by the driver
+  std::uint64_t radar_lead_steps = 0;    // steps whose lead was the radar's, not SUMO's leader
 };
 
 class Fleet {

@@ -301,6 +301,7 @@ def _row(cfg, rds, m, dur, x_end):
         "fcw_events": c["fcw_events"],
         "driver_takeovers": c["driver_takeovers"],
         "driver_share": c["driver_steps"] / ctrl_steps if ctrl_steps else nan,
+        "radar_lead_share": c["radar_lead_steps"] / ctrl_steps if ctrl_steps else nan,
         "hard_brakes_behind_controlled": c["hard_brakes_behind"],
         "speed_std_mps": _std(*total),
         "speed_std_upstream_mps": sum(up) / len(up) if up else nan,

@@ -18,7 +18,7 @@ COLUMNS = ["day", "penetration", "style", "seed", "duration_s", "controlled_vehi
            "share_mode_vsl", "share_mode_middleway", "share_mode_cbf", "share_paper_below", "share_paper_at",
            "share_paper_above", "vsl_compliance_controlled", "vsl_compliance_all", "mean_speed_mps",
            "mean_travel_time_s", "out_per_hour", "min_gap_m", "min_time_headway_s", "collisions", "teleports",
-           "fcw_events", "driver_takeovers", "driver_share", "hard_brakes_behind_controlled", "speed_std_mps", "speed_std_upstream_mps", "speed_std_downstream_mps",
+           "fcw_events", "driver_takeovers", "driver_share", "radar_lead_share", "hard_brakes_behind_controlled", "speed_std_mps", "speed_std_upstream_mps", "speed_std_downstream_mps",
            "error"]
 
 
