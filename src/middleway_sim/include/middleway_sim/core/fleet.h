@@ -1,10 +1,11 @@
 // Many controlled vehicles in a traffic simulator (middleway_sumo's SUMO runs), one call per
 // 0.1 s step: each vehicle's radar view from this package's RadarModel (the RAV4 radar of the
 // single-car simulator: range, field of view, 16 slots, noise, dropouts, lateral blend over a
-// lane change), its lead and posted limit, one MiddlewayPipeline cycle (the car's laws), the
-// command as the next step's speed, and the run's per-step metrics of the controlled vehicles.
-// ROS-free; the simulator's state comes in as plain vectors (the Python binding fills them from
-// libsumo's subscription results).
+// lane change), its lead (the simulator's leader, or the radar model's in-lane lead where that
+// is a different, nearer vehicle) and posted limit, one MiddlewayPipeline cycle (the car's laws),
+// the command as the next step's speed, and the run's per-step metrics of the controlled
+// vehicles. ROS-free; the simulator's state comes in as plain vectors (middleway_sumo's
+// SumoFleetRun fills them from libsumo's getters).
 #pragma once
 
 #include <array>
