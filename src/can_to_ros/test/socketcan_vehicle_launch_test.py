@@ -1,12 +1,19 @@
 #!/usr/bin/env python3
 """launch/vehicle.launch without its interfaces: the receiver and the sender both report
-the missing interface on /diagnostics (ERROR, interface named), and keep running."""
+the missing interface on /diagnostics (ERROR, interface named), and keep running.
+
+diagnostic_updater publishes a placeholder ("Node starting up", level OK) for each task as it
+is added, before the task's first update; a test that subscribes early enough sees it first,
+so placeholders are skipped and the test waits for the tasks' own status."""
 import threading
 import unittest
 
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+
+
+UPDATER_PLACEHOLDER = "Node starting up"  # diagnostic_updater's addedTaskCallback
 
 
 class VehicleLaunch(unittest.TestCase):
@@ -17,7 +24,8 @@ class VehicleLaunch(unittest.TestCase):
         def cb(msg):
             with lock:
                 for st in msg.status:
-                    seen[st.name] = st
+                    if st.message != UPDATER_PLACEHOLDER:
+                        seen[st.name] = st
 
         rospy.Subscriber("/diagnostics", DiagnosticArray, cb)
         read_only = rospy.get_param("~read_only", False)
