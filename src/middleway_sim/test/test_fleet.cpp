@@ -224,6 +224,19 @@ TEST(Fleet, RefusesEveryBadNumericParameter) {
   FleetConfig cfg;
   cfg.leftmost_lane_y_m = std::nan("");
   EXPECT_THROW(Fleet{cfg}, std::invalid_argument);
+  // the radar's ranges, which bound each vehicle's view
+  for (double RadarParams::*field : {&RadarParams::max_range_m, &RadarParams::lead_max_range_m}) {
+    for (const double bad : {std::nan(""), double(INFINITY), -double(INFINITY), 0.5}) {
+      FleetConfig rc;
+      rc.radar.*field = bad;
+      try {
+        Fleet f(rc);
+        ADD_FAILURE() << "radar range = " << bad << " accepted";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("range_m"), std::string::npos) << e.what();
+      }
+    }
+  }
 }
 
 // The ACC's lead: SUMO's leader (searched along the route), unless the radar has a different

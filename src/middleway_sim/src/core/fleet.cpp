@@ -24,7 +24,10 @@ Fleet::Fleet(const FleetConfig& config) : config_(config) {
       .range("paper_rule_tol_mps", config.paper_rule_tol_mps, 0.0, 5.0)
       .range("hard_brake_mps2", config.hard_brake_mps2, -20.0, 0.0)
       .range("headway_min_speed_mps", config.headway_min_speed_mps, 0.0, 10.0)
-      .range("driver_reaction_s", config.driver_reaction_s, 0.0, 10.0);
+      .range("driver_reaction_s", config.driver_reaction_s, 0.0, 10.0)
+      // the radar's ranges bound the fleet's view of each vehicle (step)
+      .range("radar.max_range_m", config.radar.max_range_m, 1.0, 1000.0)
+      .range("radar.lead_max_range_m", config.radar.lead_max_range_m, 1.0, 1000.0);
   if (!own.ok()) throw std::invalid_argument("fleet: " + own.message());
 }
 
