@@ -1,5 +1,7 @@
 """Writes the SUMO network (plain XML -> netconvert), the demand and the detectors/gantry
 signs of a corridor window. Everything from the corridor module's tables and rules."""
+import bisect
+import math
 import os
 import subprocess
 import xml.etree.ElementTree as ET
@@ -19,6 +21,17 @@ MIN_INITIAL_SPACING_M = 10.0   # no initial vehicle closer than this to the one 
 # its step cost: 0.5 s instead of every 0.1 s step makes SUMO alone 2.4x faster on the whole
 # corridor (README). The controlled vehicles keep SUMO's default, the step: their pipeline runs at 10 Hz.
 HUMAN_ACTION_STEP_S = 0.5
+# The initial state's safety rule: no vehicle starts faster than it can stop behind the one
+# ahead when both brake at INITIAL_BRAKE_MPS2, the weakest brake on the road (the controlled
+# vehicles' ACC limit).
+INITIAL_BRAKE_MPS2 = 3.5
+
+
+def initial_safe_speed_mps(gap_m, v_ahead_mps, brake_mps2=INITIAL_BRAKE_MPS2):
+    """The highest speed v from which a vehicle gap_m behind one at v_ahead_mps stops behind it
+    when both brake at brake_mps2: v^2 / (2 b) = gap_m + v_ahead^2 / (2 b). Never binds below the
+    speed ahead: it only slows a vehicle that starts faster than the one in front of it."""
+    return math.sqrt(v_ahead_mps * v_ahead_mps + 2.0 * brake_mps2 * max(0.0, gap_m))
 
 
 def _attrs(**kw):
@@ -56,6 +69,7 @@ class Network:
         self.station_edge = {}
         self.edge_x = {}   # main edge -> (x start, x end, first main lane)
         self.exit_edge = {}   # main edge ending at an off-ramp -> that off-ramp's edge id
+        self.exit_mm = {}     # ... -> that off-ramp's mile marker
         prev, prev_x = None, None
         k = 0
         for j, (name, mm) in enumerate(points):
@@ -79,6 +93,7 @@ class Network:
                 self.edge_x[eid] = (prev_x, x, 0)
                 if name.startswith("off"):
                     self.exit_edge[eid] = name
+                    self.exit_mm[eid] = mm
                 if prev.startswith("st") or prev == "start":
                     self.station_edge[float(prev[2:]) if prev != "start" else self.mm_hi] = eid
             if name.startswith("on"):
@@ -142,47 +157,75 @@ class Network:
 
     def _initial_vehicles(self):
         """The road at the window's start as the stations measured it (corridor.initial_state):
-        on each main edge, per main lane, vehicles evenly spaced at the measured density of the
-        nearest station and at its measured speed. Destinations by the off-ramp shares, assigned
-        in turn (deterministic)."""
-        out = []
+        per main lane, vehicles evenly spaced at the measured density of the nearest station
+        and at its measured speed, then each slowed where needed so that it can stop behind the
+        vehicle ahead of it (initial_safe_speed_mps: a free-flowing stretch can end at a queue).
+        Destinations by the off-ramp shares, assigned in turn (deterministic); a vehicle on the
+        edge before an off-ramp takes that exit only from the lane that leads onto it (lane 0):
+        from another lane it could not reach it, and SUMO stops it dead at the lane's end."""
         state = C.initial_state(self.rds, self.t0, self.stations)
         st_x = sorted((self.x(mm), mm) for mm in self.stations)
-        n = 0
+        # each station holds the stretch nearer to it than to its neighbours
+        bounds = [0.5 * (a[0] + b[0]) for a, b in zip(st_x, st_x[1:])]
+        lowest_desired_mps = min(self.human.speed_factor_min, CONTROLLED_SPEED_FACTOR) * LANE_SPEED_MPS
+        placed = []   # (main lane index, x, edge index, edge, lane, pos, measured speed, free flow)
         for k, eid in enumerate(self.main_edges):
             xa, xb, lane0 = self.edge_x[eid]
             lanes = [lane0 + i for i in range(C.LANES)]
             length = min(self.lane_length_m.get("%s_%d" % (eid, ln), xb - xa) for ln in lanes)
-            mid = 0.5 * (xa + xb)
-            mm = min(st_x, key=lambda s: abs(s[0] - mid))[1]
-            k_per_m, v_mps = state[mm]
-            if k_per_m <= 0.0:
-                continue
-            dests = self._destinations(C.x_to_mm(self.x0 + xa))
-            spacing = max(1.0 / k_per_m, MIN_INITIAL_SPACING_M)
-            lowest_desired_mps = min(self.human.speed_factor_min, CONTROLLED_SPEED_FACTOR) * LANE_SPEED_MPS
-            depart_speed = "desired" if v_mps >= lowest_desired_mps else "%.2f" % v_mps
             for i, ln in enumerate(lanes):
-                pos = spacing * (0.5 + i / float(C.LANES))  # lanes staggered
-                while pos < length - 5.0:
-                    frac = ((n * 0.618034) % 1.0)   # golden-ratio sequence over the shares
-                    acc, did = 0.0, dests[-1][0]
-                    for d, share in dests:
-                        acc += share
-                        if frac < acc:
-                            did = d
+                pos = None   # None: before the lane's first vehicle, placed at a staggered offset
+                while pos is None or pos < length - 5.0:
+                    j = bisect.bisect_right(bounds, xa + (pos or 0.0))
+                    k_per_m, v_mps = state[st_x[j][1]]
+                    if k_per_m <= 0.0:   # an empty stretch: go on at the next station's
+                        if j == len(bounds):
                             break
-                    # insertionChecks none: placed exactly as measured (SUMO would otherwise hold back
-                    # the vehicles closer than its own model's safe gap and insert them later).
-                    # SUMO refuses a depart speed above the vehicle's own desired speed (lane speed x
-                    # its drawn speed factor): where the measured speed could exceed that (free flow),
-                    # a vehicle starts at its desired speed, in congestion at the measured one.
-                    out.append('<trip %s/>' % _attrs(id="i_%d_%s_%d" % (k, did, n), type="mix", depart="0.00",
-                                                     **{"from": eid}, to=did, departPos="%.1f" % pos,
-                                                     departLane=ln, departSpeed=depart_speed,
-                                                     insertionChecks="none"))
-                    n += 1
+                        pos = bounds[j] - xa + 1e-6
+                        continue
+                    spacing = max(1.0 / k_per_m, MIN_INITIAL_SPACING_M)
+                    if pos is None:
+                        pos = spacing * (0.5 + i / float(C.LANES))   # lanes staggered
+                        continue
+                    placed.append((i, xa + pos, k, eid, ln, pos, v_mps, v_mps >= lowest_desired_mps))
                     pos += spacing
+        # slow each vehicle to what it can stop from behind the one ahead, downstream first
+        # (measured speeds; a free-flowing vehicle that need not slow keeps its desired speed)
+        speed = {}
+        for i in range(C.LANES):
+            ahead = None
+            for veh in sorted((p for p in placed if p[0] == i), key=lambda p: -p[1]):
+                v = veh[6]
+                if ahead is not None:
+                    v = min(v, initial_safe_speed_mps(ahead[0] - veh[1] - self.human.length_m, ahead[1]))
+                speed[veh[1:]] = v
+                ahead = (veh[1], v)
+        out = []
+        for n, veh in enumerate(sorted(placed, key=lambda p: (p[2], p[4], p[5]))):
+            _, x, k, eid, ln, pos, v_meas, free = veh
+            if eid in self.exit_mm and ln != 0:
+                dests = self._destinations(self.exit_mm[eid])   # the off-ramps past this edge's own
+            else:
+                dests = self._destinations(C.x_to_mm(self.x0 + self.edge_x[eid][0]))
+            frac = ((n * 0.618034) % 1.0)   # golden-ratio sequence over the shares
+            acc, did = 0.0, dests[-1][0]
+            for d, share in dests:
+                acc += share
+                if frac < acc:
+                    did = d
+                    break
+            v = speed[veh[1:]]
+            # SUMO refuses a depart speed above the vehicle's own desired speed (lane speed x
+            # its drawn speed factor): where the measured speed could exceed that (free flow) a
+            # vehicle starts at its desired speed, in congestion or behind it at the measured or
+            # safe one (below every desired speed).
+            # (rounded down: never above the safe speed)
+            depart_speed = "desired" if free and v >= v_meas else "%.2f" % (math.floor(100.0 * min(v, lowest_desired_mps)) / 100.0)
+            # insertionChecks none: placed exactly as measured (SUMO would otherwise hold back
+            # the vehicles closer than its own model's safe gap and insert them later).
+            out.append('<trip %s/>' % _attrs(id="i_%d_%s_%d" % (k, did, n), type="mix", depart="0.00",
+                                             **{"from": eid}, to=did, departPos="%.1f" % pos,
+                                             departLane=ln, departSpeed=depart_speed, insertionChecks="none"))
         return out
 
     def _write_demand(self, out_dir, penetration):

@@ -1,0 +1,136 @@
+"""The road's initial state (network._initial_vehicles) on the whole corridor, MM 70.1 -> 53.3,
+at 2024-07-08 06:30, where the morning's queues start right behind free-flowing stretches.
+Expectations from outside the code under test:
+- the safe-speed rule by hand: a vehicle 28.8 m behind one at 5.1 m/s, both braking at the
+  ACC's 3.5 m/s^2, stops behind it from v with v^2 / 7 = 28.8 + 5.1^2 / 7, v = sqrt(26.01 +
+  201.6) = 15.087 m/s; right behind it (gap 0), from the speed ahead;
+- read back from the written route and network files: no initial vehicle starts faster than
+  it can stop behind the one ahead of it in its lane (a vehicle that starts at its desired
+  speed counted at the lowest desired speed there is);
+- at p = 1 the whole corridor's first 10 s run without a collision. Before the rule, a
+  controlled vehicle placed behind the tail of a queue hit it at t = 3.1 s (README,
+  "Collisions"), and a vehicle placed near the end of the edge before its off-ramp, in a lane
+  that does not lead onto it, stopped dead at the lane's end and was hit at t = 2.7 s.
+- a vehicle that starts on the edge before its off-ramp starts in a lane leading onto it
+  (the network file's connections)."""
+import datetime
+import math
+import os
+import tempfile
+import unittest
+import xml.etree.ElementTree as ET
+
+from middleway_sumo.core import env
+
+env.setup()
+from middleway_sumo.core import corridor as C  # noqa: E402
+from middleway_sumo.core import network as N  # noqa: E402
+from middleway_sumo.core.simulation import RunConfig, run  # noqa: E402
+from middleway_sumo.ros import paths  # noqa: E402
+
+MM_HI, MM_LO = 70.1, 53.3
+BRAKE_MPS2 = 3.5   # the controlled vType's decel (network._vtypes), the weakest brake on the road
+
+
+def unix(day, hh, mi):
+    d = datetime.datetime.strptime(day, "%Y-%m-%d").replace(hour=hh, minute=mi)
+    return (d - datetime.datetime(1970, 1, 1)).total_seconds() - C.CDT_OFFSET_S
+
+
+class SafeSpeed(unittest.TestCase):
+    def test_by_hand(self):
+        self.assertAlmostEqual(N.initial_safe_speed_mps(28.8, 5.1), 15.087, places=3)
+        self.assertAlmostEqual(N.initial_safe_speed_mps(0.0, 5.1), 5.1, places=12)
+        self.assertAlmostEqual(N.initial_safe_speed_mps(-3.0, 5.1), 5.1, places=12)
+
+
+class InitialState(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.rds = C.load_rds(paths.rds_csv("2024-07-08"))
+        cls.t0 = unix("2024-07-08", 6, 30)
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.net = N.Network(cls.rds, C.load_westbound_gantries(paths.gantries_csv()), MM_HI, MM_LO, cls.t0,
+                            cls.t0 + 600.0).write(cls.tmp.name, 1.0)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_every_vehicle_can_stop_behind_the_one_ahead(self):
+        self.check_every_vehicle_can_stop_behind_the_one_ahead(self.net)
+        # 06:50: the free stretch above MM 59.97 ends at a queue at 8.6 m/s, ~60 m ahead of
+        # its last vehicle: that one has to start below the lowest desired speed
+        t0 = unix("2024-07-08", 6, 50)
+        with tempfile.TemporaryDirectory() as d:
+            self.check_every_vehicle_can_stop_behind_the_one_ahead(
+                N.Network(self.rds, [], MM_HI, MM_LO, t0, t0 + 600.0).write(d, 1.0))
+
+    def check_every_vehicle_can_stop_behind_the_one_ahead(self, net):
+        # main edges in order and their lanes' lengths, from the network file
+        lane_len = {ln.get("id"): float(ln.get("length")) for ln in ET.parse(net.net_file).getroot().iter("lane")}
+        edge_start, x = {}, 0.0
+        for eid in net.main_edges:
+            edge_start[eid] = x
+            x += lane_len["%s_%d" % (eid, C.LANES - 1)]   # the leftmost lane runs along every main edge
+        lowest_desired = min(net.human.speed_factor_min, N.CONTROLLED_SPEED_FACTOR) * N.LANE_SPEED_MPS
+        lanes = {}
+        for trip in ET.parse(net.routes_file).getroot().iter("trip"):
+            if not trip.get("id").startswith("i_"):
+                continue
+            eid = trip.get("from")
+            lane0 = 1 if len([k for k in lane_len if k.startswith(eid + "_")]) == C.LANES + 1 else 0
+            main_lane = int(trip.get("departLane")) - lane0
+            sp = trip.get("departSpeed")
+            lanes.setdefault(main_lane, []).append((edge_start[eid] + float(trip.get("departPos")),
+                                                    None if sp == "desired" else float(sp)))
+        self.assertEqual(sorted(lanes), list(range(C.LANES)))
+        checked, faster_than_ahead = 0, 0
+        for main_lane, vs in lanes.items():
+            vs.sort(reverse=True)   # downstream first
+            for (x_ahead, v_ahead), (x_me, v_me) in zip(vs, vs[1:]):
+                gap = x_ahead - x_me - net.human.length_m
+                bound = math.sqrt((lowest_desired if v_ahead is None else v_ahead) ** 2
+                                  + 2.0 * BRAKE_MPS2 * max(0.0, gap))
+                # a vehicle at its desired speed starts at least at the lowest desired speed
+                start = lowest_desired if v_me is None else v_me
+                # tolerance: positions written to 0.1 m and read back along the lanes' lengths
+                self.assertLessEqual(start, bound + 0.05, "lane %d at x %.1f: %s m/s, %.1f m behind %s m/s"
+                                     % (main_lane, x_me, v_me or "desired", gap, v_ahead or "desired"))
+                checked += 1
+                faster_than_ahead += v_me is not None and v_ahead is not None and v_me > v_ahead + 1.0
+        # the window holds queues next to free flow: many faster-than-ahead starts, all within the bound
+        self.assertGreater(checked, 500)
+        self.assertGreater(faster_than_ahead, 0)
+
+    def test_a_vehicle_leaving_at_the_next_exit_starts_in_a_lane_that_leads_onto_it(self):
+        # from the network file's connections: the lanes of each main edge that lead straight
+        # onto an off-ramp; a vehicle in another lane of that edge could not reach the exit
+        # (SUMO stops it dead at the lane's end: the collision at t = 2.7 s of the first 10 s)
+        root = ET.parse(self.net.net_file).getroot()
+        onto = {}
+        for c in root.iter("connection"):
+            if c.get("to", "").startswith("off") and not c.get("from", "").startswith(":"):
+                onto.setdefault((c.get("from"), c.get("to")), set()).add(c.get("fromLane"))
+        self.assertGreater(len(onto), 5)
+        leaving_here = 0
+        for trip in ET.parse(self.net.routes_file).getroot().iter("trip"):
+            lanes = onto.get((trip.get("from"), trip.get("to")))
+            if trip.get("id").startswith("i_") and lanes is not None:
+                self.assertIn(trip.get("departLane"), lanes, trip.attrib)
+                leaving_here += 1
+        self.assertGreater(leaving_here, 0)
+
+    def test_first_seconds_at_full_penetration_without_collision(self):
+        with tempfile.TemporaryDirectory() as work:
+            sched = os.path.join(work, "schedule.csv")
+            with open(sched, "w") as f:
+                f.write("time_s,gantry_id,mph\n")   # no posted limit: the drivers' set speed
+            row = run(RunConfig(rds=self.rds.path, gantries=paths.gantries_csv(), schedule=sched, penetration=1.0,
+                                style="normal", seed=1, work_dir=work, start_unix=self.t0, duration_s=10.0,
+                                mm_hi=MM_HI, mm_lo=MM_LO))
+        self.assertEqual(row["collisions"], 0, row)
+
+
+if __name__ == "__main__":
+    unittest.main()
