@@ -9,7 +9,9 @@
 #include <map>
 #include <string>
 #include <utility>
+#include <vector>
 
+#include "middleway_controller/core/middleway_pipeline.h"
 #include "middleway_controller/core/params.h"
 
 using namespace middleway_controller;
@@ -157,6 +159,52 @@ TEST(Params, RulesAcrossParameters) {
   SpeedControllerConfig s;
   s.low_speed.start_done_speed_mps = 0.2;  // below the standstill speed 0.3
   EXPECT_FALSE(s.validate().ok());
+}
+
+// applyOverrides (the design variants of the many-vehicle studies): "<nodelet>/<name>" sets that
+// nodelet's field and nothing else. The paper's defaults: t_min 2.0 s, s_min 15 m.
+TEST(Params, OverridesSetTheNamedFieldsOnly) {
+  MiddlewayPipelineConfig c;
+  const middleway::ParamCheck check = c.applyOverrides({{"speed_controller/cbf_t_min_s", 1.0},
+                                                        {"prevailing_speed_estimator/min_observations", 20.0},
+                                                        {"prevailing_speed_estimator/openpilot_score_hold", 0.0},
+                                                        {"prevailing_speed_estimator/max_ego_age_s", 1.0},
+                                                        {"speed_selector/offset_sport_mps", 3.0}});
+  ASSERT_TRUE(check.ok()) << check.message();
+  EXPECT_EQ(c.controller.cbf.t_min_s, 1.0);
+  EXPECT_EQ(c.estimator.min_observations, 20u);
+  EXPECT_FALSE(c.estimator.validity.openpilot_score_hold);
+  EXPECT_EQ(c.estimator.max_ego_age_s, 1.0);
+  EXPECT_EQ(c.selector.offset_sport_mps, 3.0);
+  // untouched: the barrier's standstill margin, and the controller's own max_ego_age_s
+  // (the estimator's namesake was set: the prefix picks the nodelet)
+  EXPECT_EQ(c.controller.cbf.s_min_m, 15.0);
+  EXPECT_EQ(c.controller.max_ego_age_s, SpeedControllerConfig{}.max_ego_age_s);
+  EXPECT_NE(c.controller.max_ego_age_s, 1.0);
+  EXPECT_EQ(c.selector.offset_normal_mps, 4.0);
+}
+
+TEST(Params, OverridesRefuseUnknownNamesAndValuesNotOfTheirKind) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<std::pair<std::string, double>> bad = {
+      {"speed_controller/cbf_t_min", 1.0},                 // no such parameter
+      {"cbf_t_min_s", 1.0},                                // no nodelet
+      {"speed_selector/cbf_t_min_s", 1.0},                 // another nodelet's
+      {"prevailing_speed_estimator/car_state_min_rate_hz", 40.0},  // /diagnostics only, not the pipeline's
+      {"prevailing_speed_estimator/min_observations", 2.5},
+      {"prevailing_speed_estimator/min_observations", -1.0},
+      {"prevailing_speed_estimator/openpilot_score_hold", 2.0},
+      {"speed_controller/cbf_t_min_s", nan},
+      {"speed_controller/cbf_t_min_s", 0.4},               // documented range [0.5, 5]
+      {"speed_controller/cbf_s_min_m", 51.0},              // [2, 50]
+  };
+  for (const auto& [name, value] : bad) {
+    MiddlewayPipelineConfig c;
+    const middleway::ParamCheck check = c.applyOverrides({{name, value}});
+    EXPECT_FALSE(check.ok()) << name << " = " << value;
+    const std::string bare = name.substr(name.find('/') + 1);
+    EXPECT_NE(check.message().find(bare), std::string::npos) << check.message();
+  }
 }
 
 int main(int argc, char** argv) {

@@ -92,13 +92,41 @@ class Study(unittest.TestCase):
         cases = [(["--penetration", "1.5"], "outside [0, 1]"),
                  (["--penetration", "0", "--style", "fast"], "unknown fast"),
                  (["--penetration", "0", "--rds", "/nonexistent.csv"], "no such file"),
-                 (["--penetration", "0", "--ray-address", "127.0.0.1:9"], "unreachable")]
+                 (["--penetration", "0", "--ray-address", "127.0.0.1:9"], "unreachable"),
+                 (["--penetration", "0", "--controller-param", "speed_controller/cbf_t_min_s=0.1"], "cbf_t_min_s"),
+                 (["--penetration", "0", "--controller-param", "cbf_t_min_s"], "expected NAME=NUMBER"),
+                 (["--penetration", "0", "--controller-param", "speed_controller/kp=fast"], "expected NAME=NUMBER"),
+                 # the table in self.serial holds the car's own laws: no runs of a variant added to it
+                 (["--penetration", "0", "--controller-param", "speed_controller/cbf_t_min_s=1",
+                   "--out", self.serial], "use another --out")]
         for extra, msg in cases:
             args = WINDOW + ["--out", out] + extra
             r = study(*args)
             self.assertEqual(r.returncode, 2, (extra, r.stderr))
             self.assertIn(msg, r.stderr, extra)
             self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+
+
+class DesignVariant(unittest.TestCase):
+    def test_a_shorter_barrier_time_gap_binds_less(self):
+        # --controller-param speed_controller/cbf_t_min_s=1: the barrier's standoff t_min v + s_min
+        # with t_min 1 s instead of the paper's 2 s, a larger safe set, so at p = 1 (every lead a
+        # controlled vehicle) the barrier decides less of the time (CBF mode) than with the car's
+        # own numbers. (The minimum time headway is no test of it: it comes from the moments a
+        # vehicle changes lanes in front of another.)
+        with tempfile.TemporaryDirectory() as d:
+            r = study(*WINDOW, "--penetration", "1", "--style", "normal", "--seeds", "1", "--out", d,
+                      "--workers", "0", "--controller-param", "speed_controller/cbf_t_min_s=1")
+            self.assertEqual(r.returncode, 0, r.stderr[-2000:])
+            (row,) = rows(d)
+        with tempfile.TemporaryDirectory() as d:
+            r = study(*WINDOW, "--penetration", "1", "--style", "normal", "--seeds", "1", "--out", d, "--workers", "0")
+            self.assertEqual(r.returncode, 0, r.stderr[-2000:])
+            (own,) = rows(d)
+        self.assertEqual(row["error"], "")
+        self.assertEqual(row["controller_params"], "speed_controller/cbf_t_min_s=1")
+        self.assertEqual(own["controller_params"], "")
+        self.assertLess(float(row["share_mode_cbf"]), float(own["share_mode_cbf"]), (row, own))
 
 
 class WholeCorridorStart(unittest.TestCase):
@@ -212,6 +240,14 @@ class RunRefusesBadParameters(unittest.TestCase):
             with self.assertRaises(ValueError, msg="%s = %r" % (name, value)) as cm:
                 Run(**dict(ok, **{name: value}))
             self.assertIn(name, str(cm.exception))
+        # a design variant of the pipeline: refused by name, out of the documented range
+        # (cbf_t_min_s in [0.5, 5] s) or unknown, before SUMO starts
+        for params, msg in (({"speed_controller/cbf_t_min_s": 0.4}, "cbf_t_min_s"),
+                            ({"speed_controller/cbf_t_min_s": math.nan}, "cbf_t_min_s"),
+                            ({"speed_controller/no_such_param": 1.0}, "unknown parameter speed_controller/no_such_param")):
+            with self.assertRaises(ValueError, msg=str(params)) as cm:
+                Run(**dict(ok, controller_params=params))
+            self.assertIn(msg, str(cm.exception))
 
 
 class RadarSeed(unittest.TestCase):

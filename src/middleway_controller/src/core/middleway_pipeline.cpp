@@ -1,7 +1,10 @@
 #include "middleway_controller/core/middleway_pipeline.h"
 
 #include <cmath>
+#include <set>
 #include <string>
+
+#include "middleway_controller/core/params.h"
 
 namespace middleway_controller {
 
@@ -22,6 +25,32 @@ middleway::ParamCheck MiddlewayPipelineConfig::validate() const {
   mergePrefixed(check, selector.validate(), "selector");
   mergePrefixed(check, controller.validate(), "controller");
   return check;
+}
+
+middleway::ParamCheck MiddlewayPipelineConfig::applyOverrides(const std::map<std::string, double>& values) {
+  middleway::ParamCheck check;
+  std::set<std::string> used;
+  const auto visit = [&](const std::string& nodelet, auto&& visit_table) {
+    std::map<std::string, double> mine;   // this nodelet's names, without its prefix
+    for (const auto& [name, value] : values) {
+      if (name.rfind(nodelet + "/", 0) == 0) mine[name.substr(nodelet.size() + 1)] = value;
+    }
+    ParamOverride apply(mine, check);
+    visit_table(apply);
+    for (const std::string& n : apply.used()) used.insert(nodelet + "/" + n);
+  };
+  visit("prevailing_speed_estimator", [&](ParamOverride& v) { visitEstimatorParams(estimator, v); });
+  visit("speed_selector", [&](ParamOverride& v) { visitSelectorParams(selector, v); });
+  visit("speed_controller", [&](ParamOverride& v) { visitControllerParams(controller, v); });
+  for (const auto& [name, value] : values) {
+    if (used.count(name) == 0) {
+      check.require(false, "unknown parameter " + name +
+                               " (expected prevailing_speed_estimator/, speed_selector/ or speed_controller/ and a "
+                               "pipeline parameter of core/params.h)");
+    }
+  }
+  if (!check.ok()) return check;
+  return validate();
 }
 
 MiddlewayPipeline::MiddlewayPipeline(MiddlewayPipelineConfig config) { setConfig(config); }

@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,14 @@ PYBIND11_MODULE(sumo_fleet, m) {
         py::arg("model_lane"), py::arg("destination"),
         "where SUMO's own checks drive a controlled vehicle (an acceleration lane, the edge before its off-ramp)");
 
+  m.def("check_controller_params",
+        [](const std::map<std::string, double>& controller_params) {
+          mc::MiddlewayPipelineConfig c;
+          return c.applyOverrides(controller_params).message();
+        },
+        py::arg("controller_params"),
+        "'' when Run accepts these controller_params ('<nodelet>/<parameter>': value), else why not");
+
   py::class_<mw::SumoFleetRun>(m, "Run")
       .def(py::init([](std::vector<std::string> sumo_args, std::string leftmost_lane, int drive_mode,
                        double set_speed_mps, double step_s, double radar_period_s, double min_gap_m,
@@ -51,9 +60,13 @@ PYBIND11_MODULE(sumo_fleet, m) {
                        std::string sampled_roads, std::unordered_set<std::string> acceleration_edges,
                        std::unordered_map<std::string, std::string> exit_of, int main_lanes,
                        std::string arrival_marker, double lead_range_m, double follower_range_m,
-                       int speed_mode_barrier, int speed_mode_merge, int run_seed) {
+                       int speed_mode_barrier, int speed_mode_merge, int run_seed,
+                       std::map<std::string, double> controller_params) {
              if (drive_mode < 0 || drive_mode > 2) throw py::value_error("drive_mode must be 0, 1 or 2");
              mw::SumoFleetConfig c;
+             // a design variant of the car's laws (the default: none, the car's own numbers)
+             const middleway::ParamCheck overrides = c.fleet.pipeline.applyOverrides(controller_params);
+             if (!overrides.ok()) throw py::value_error("controller_params: " + overrides.message());
              c.fleet.drive_mode = mc::DriveMode(drive_mode);
              c.fleet.set_speed_mps = set_speed_mps;
              c.fleet.step_s = step_s;
@@ -94,6 +107,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
            py::arg("lead_range_m"), py::arg("follower_range_m"),
            py::arg("speed_mode_barrier") = mw::SumoFleetConfig{}.speed_mode_barrier,
            py::arg("speed_mode_merge") = mw::SumoFleetConfig{}.speed_mode_merge, py::arg("run_seed") = 1,
+           py::arg("controller_params") = std::map<std::string, double>{},
            "starts SUMO with sumo_args (one Run per process); the lane geometry is read from leftmost_lane")
       .def("close", &mw::SumoFleetRun::close, "ends SUMO (idempotent)")
       .def("set_gantries", &mw::SumoFleetRun::setGantries, py::arg("gantry_x_m"))

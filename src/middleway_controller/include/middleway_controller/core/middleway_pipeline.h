@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,12 @@ struct MiddlewayPipelineConfig {
   SpeedControllerConfig controller;
   // The three structs' range checks, parameter names prefixed with the nodelet's.
   middleway::ParamCheck validate() const;
+  // Sets the parameters named "<nodelet>/<parameter>" as in config/middleway.yaml
+  // (prevailing_speed_estimator/, speed_selector/, speed_controller/), e.g.
+  // {"speed_controller/cbf_t_min_s", 1.0}: a design variant for the many-vehicle studies.
+  // Refuses a name no nodelet has and a value not of its kind; then validate()s the result.
+  // On failure the config may be partly changed: use it only when the check is ok.
+  middleway::ParamCheck applyOverrides(const std::map<std::string, double>& values);
 };
 
 struct CruiseInput {

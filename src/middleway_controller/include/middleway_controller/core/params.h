@@ -11,6 +11,11 @@
 // (templated on constness, so the same table serves const and mutable configs). ROS-free.
 #pragma once
 
+#include <cmath>
+#include <map>
+#include <set>
+#include <string>
+
 #include "middleway_controller/core/prevailing_speed_estimator.h"
 #include "middleway_controller/core/speed_controller.h"
 #include "middleway_controller/core/speed_selector.h"
@@ -86,6 +91,49 @@ class ParamRangeCheck {
 
  private:
   middleway::ParamCheck& check_;
+};
+
+// Sets the parameters of one table that a map names (parameter name -> value; a count a whole
+// number >= 0, a flag 0 or 1), leaving the others at their values, and records each value that
+// is not of its parameter's kind. The ranges are validate()'s. Names seen are collected, so the
+// caller can refuse the names no table has (MiddlewayPipelineConfig::applyOverrides).
+class ParamOverride {
+ public:
+  ParamOverride(const std::map<std::string, double>& values, middleway::ParamCheck& check)
+      : values_(values), check_(check) {}
+  void real(const char* name, double& field, double, double) {
+    if (const double* v = find(name)) field = *v;
+  }
+  void count(const char* name, std::size_t& field, long long, long long) {
+    const double* v = find(name);
+    if (v == nullptr) return;
+    if (std::isfinite(*v) && *v >= 0.0 && std::floor(*v) == *v && *v < 1e15) {
+      field = static_cast<std::size_t>(*v);
+    } else {
+      check_.require(false, std::string(name) + " = " + middleway::ParamCheck::format(*v) + ": expected a whole number >= 0");
+    }
+  }
+  void flag(const char* name, bool& field) {
+    const double* v = find(name);
+    if (v == nullptr) return;
+    if (*v == 0.0 || *v == 1.0) {
+      field = *v == 1.0;
+    } else {
+      check_.require(false, std::string(name) + " = " + middleway::ParamCheck::format(*v) + ": expected 0 or 1");
+    }
+  }
+  const std::set<std::string>& used() const { return used_; }
+
+ private:
+  const double* find(const char* name) {
+    const auto it = values_.find(name);
+    if (it == values_.end()) return nullptr;
+    used_.insert(it->first);
+    return &it->second;
+  }
+  const std::map<std::string, double>& values_;
+  middleway::ParamCheck& check_;
+  std::set<std::string> used_;
 };
 
 }  // namespace middleway_controller

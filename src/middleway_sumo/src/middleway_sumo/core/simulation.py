@@ -11,6 +11,7 @@ import bisect
 import csv
 import math
 import time
+import dataclasses
 from dataclasses import dataclass
 
 from . import corridor as C
@@ -63,6 +64,9 @@ class RunConfig:
     mm_hi: float = C.MM_START
     mm_lo: float = C.MM_END
     record_stations: bool = False
+    # a design variant of the car's laws: {"<nodelet>/<parameter>": value} as in the controller's
+    # config/middleway.yaml (e.g. "speed_controller/cbf_t_min_s"); empty: the car's own numbers
+    controller_params: dict = dataclasses.field(default_factory=dict)
 
 
 def load_schedule(path):
@@ -128,12 +132,14 @@ class PostedLimits:
         return out
 
 
-def open_run(sumo_args, leftmost_lane, drive_mode, seed, visible_roads="m:", sampled_roads="m", net=None):
+def open_run(sumo_args, leftmost_lane, drive_mode, seed, visible_roads="m:", sampled_roads="m", net=None,
+             controller_params=None):
     """The C++ run (middleway_sumo.sumo_fleet.Run): starts SUMO with sumo_args; the lane geometry
     (width, lateral position of the leftmost lane) is read from the network. The radar sees the
     vehicles on roads whose id starts with one of visible_roads (the main line "m..." and
     junctions ":...", not the ramps); the 1 Hz metrics sample sampled_roads. net (a corridor
-    Network): its acceleration lanes, off-ramps and downstream end."""
+    Network): its acceleration lanes, off-ramps and downstream end. controller_params: a design
+    variant of the pipeline (RunConfig.controller_params)."""
     from middleway_sumo.sumo_fleet import Run
     roads = {}
     if net is not None:
@@ -144,7 +150,8 @@ def open_run(sumo_args, leftmost_lane, drive_mode, seed, visible_roads="m:", sam
                paper_rule_tol_mps=PAPER_RULE_TOL_MPS, hard_brake_mps2=HARD_BRAKE_MPS2,
                headway_min_speed_mps=HEADWAY_MIN_SPEED_MPS, visible_roads=visible_roads,
                sampled_roads=sampled_roads, lead_range_m=lead_max_range_m(), follower_range_m=FOLLOWER_RANGE_M,
-               speed_mode_barrier=SPEED_MODE_BARRIER, speed_mode_merge=SPEED_MODE_MERGE, run_seed=seed, **roads)
+               speed_mode_barrier=SPEED_MODE_BARRIER, speed_mode_merge=SPEED_MODE_MERGE, run_seed=seed,
+               controller_params=dict(controller_params or {}), **roads)
 
 
 def run(cfg: RunConfig, trace=None, progress=None, observer=None):
@@ -182,7 +189,8 @@ def run(cfg: RunConfig, trace=None, progress=None, observer=None):
     sample_every = int(round(SAMPLE_PERIOD_S / STEP_S))
     cost_py = {"metrics_s": 0.0, "setup_s": 0.0}
     step = 0
-    sim = open_run(sumo_args, "%s_%d" % (net.main_edges[0], C.LANES - 1), STYLES[cfg.style], cfg.seed, net=net)
+    sim = open_run(sumo_args, "%s_%d" % (net.main_edges[0], C.LANES - 1), STYLES[cfg.style], cfg.seed, net=net,
+                   controller_params=cfg.controller_params)
     try:
         sim.set_gantries(list(g_xs))
         cost_py["setup_s"] = CLOCK() - c_start   # network, SUMO's start

@@ -14,7 +14,7 @@ from . import corridor as C
 from .simulation import STYLES, RunConfig, run
 
 KEY = ("day", "penetration", "style", "seed")
-COLUMNS = ["day", "penetration", "style", "seed", "duration_s", "controlled_vehicle_s", "share_mode_normal",
+COLUMNS = ["day", "penetration", "style", "seed", "controller_params", "duration_s", "controlled_vehicle_s", "share_mode_normal",
            "share_mode_vsl", "share_mode_middleway", "share_mode_cbf", "share_paper_below", "share_paper_at",
            "share_paper_above", "vsl_compliance_controlled", "vsl_compliance_all", "mean_speed_mps",
            "mean_travel_time_s", "out_per_hour", "min_gap_m", "min_time_headway_s", "collisions", "teleports",
@@ -31,9 +31,46 @@ def derive_schedule(tool, rds_path, gantries, out, t0_offset_s, duration_s):
     return out
 
 
+def variant_text(controller_params):
+    """The table's text for a design variant: "name=value;..." sorted by name, "" for none."""
+    return ";".join("%s=%.10g" % (k, v) for k, v in sorted((controller_params or {}).items()))
+
+
+def parse_variant(items):
+    """--controller-param NAME=VALUE items -> {name: value}; ValueError naming the bad item."""
+    out = {}
+    for it in items or []:
+        name, eq, value = it.partition("=")
+        try:
+            v = float(value)
+        except ValueError:
+            v = None
+        if not eq or not name.strip() or v is None:
+            raise ValueError("--controller-param %r: expected NAME=NUMBER, e.g. speed_controller/cbf_t_min_s=1.0" % it)
+        if name.strip() in out:
+            raise ValueError("--controller-param %s given twice" % name.strip())
+        out[name.strip()] = v
+    return out
+
+
+def check_variant(results_csv, controller_params):
+    """A table holds one design variant: refuses to add runs of another to it (a resumed sweep
+    would otherwise mix them under the same keys)."""
+    if not os.path.exists(results_csv):
+        return
+    want = variant_text(controller_params)
+    with open(results_csv, newline="") as f:
+        have = {r.get("controller_params") or "" for r in csv.DictReader(f)}
+    other = have - {want}
+    if other:
+        raise ValueError("%s holds runs with controller params %r, not %r: use another --out" % (
+            results_csv, sorted(other)[0], want))
+
+
 def run_task(spec):
     """One run; never raises: a failure is a row with its error."""
-    row = {"day": spec["day"], "penetration": spec["penetration"], "style": spec["style"], "seed": spec["seed"]}
+    row = {"day": spec["day"], "penetration": spec["penetration"], "style": spec["style"], "seed": spec["seed"],
+           "controller_params": variant_text(spec.get("controller_params"))}
     try:
         with tempfile.TemporaryDirectory(prefix="mw_sumo_") as work:
             if spec.get("fail"):
@@ -41,7 +78,8 @@ def run_task(spec):
             cfg = RunConfig(rds=spec["rds"], gantries=spec["gantries"], schedule=spec["schedule"],
                             penetration=spec["penetration"], style=spec["style"], seed=spec["seed"], work_dir=work,
                             start_unix=spec["start_unix"], duration_s=spec["duration_s"],
-                            mm_hi=spec["mm_hi"], mm_lo=spec["mm_lo"])
+                            mm_hi=spec["mm_hi"], mm_lo=spec["mm_lo"],
+                            controller_params=dict(spec.get("controller_params") or {}))
             out = run(cfg)
             out.pop("_cost", None)
             row.update(out)
@@ -141,6 +179,7 @@ def sweep(specs, results_csv, workers=0, ray_address=None):
                     row = ray.get(ref)
                 except Exception as e:  # the worker died
                     row = dict((k, s[k]) for k in KEY)
+                    row["controller_params"] = variant_text(s.get("controller_params"))
                     row["error"] = ("%s: %s" % (type(e).__name__, e)).replace("\n", " ")[:500]
                 failed += bool(row.get("error"))
                 append_row(results_csv, row)
