@@ -161,8 +161,9 @@ class Network:
         and at its measured speed, then each slowed where needed so that it can stop behind the
         vehicle ahead of it (initial_safe_speed_mps: a free-flowing stretch can end at a queue).
         Destinations by the off-ramp shares, assigned in turn (deterministic); a vehicle on the
-        edge before an off-ramp takes that exit only from the lane that leads onto it (lane 0):
-        from another lane it could not reach it, and SUMO stops it dead at the lane's end."""
+        edge before an off-ramp takes that exit only from the lane that leads onto it (lane 0,
+        with the exit's share of all four lanes): from another lane it could not reach it, and
+        SUMO stops it dead at the lane's end."""
         state = C.initial_state(self.rds, self.t0, self.stations)
         st_x = sorted((self.x(mm), mm) for mm in self.stations)
         # each station holds the stretch nearer to it than to its neighbours
@@ -203,10 +204,13 @@ class Network:
         out = []
         for n, veh in enumerate(sorted(placed, key=lambda p: (p[2], p[4], p[5]))):
             _, x, k, eid, ln, pos, v_meas, free = veh
-            if eid in self.exit_mm and ln != 0:
-                dests = self._destinations(self.exit_mm[eid])   # the off-ramps past this edge's own
-            else:
-                dests = self._destinations(C.x_to_mm(self.x0 + self.edge_x[eid][0]))
+            dests = self._destinations(C.x_to_mm(self.x0 + self.edge_x[eid][0]))
+            if eid in self.exit_mm:
+                # the edge's own exit only from lane 0, which takes the exit's share of all four
+                # lanes (up to all of lane 0), so as many vehicles leave there as the share says
+                past = self._destinations(self.exit_mm[eid])   # the off-ramps past this edge's own
+                own = min(1.0, C.LANES * dests[0][1]) if ln == 0 else 0.0
+                dests = [(self.exit_edge[eid], own)] + [(d, (1.0 - own) * sh) for d, sh in past]
             frac = ((n * 0.618034) % 1.0)   # golden-ratio sequence over the shares
             acc, did = 0.0, dests[-1][0]
             for d, share in dests:
