@@ -192,24 +192,22 @@ class Network:
                     pos += spacing
         # slow each vehicle to what it can stop from behind the one ahead, downstream first
         # (measured speeds; a free-flowing vehicle that need not slow keeps its desired speed)
-        speed = {}
-        for i in range(C.LANES):
-            ahead = None
-            for veh in sorted((p for p in placed if p[0] == i), key=lambda p: -p[1]):
-                v = veh[6]
-                if ahead is not None:
-                    v = min(v, initial_safe_speed_mps(ahead[0] - veh[1] - self.human.length_m, ahead[1]))
-                speed[veh[1:]] = v
-                ahead = (veh[1], v)
+        speed = [p[6] for p in placed]
+        ahead = {}   # main lane -> (x, speed) of the vehicle placed just downstream
+        for j in sorted(range(len(placed)), key=lambda j: -placed[j][1]):
+            lane, x = placed[j][0], placed[j][1]
+            if lane in ahead:
+                speed[j] = min(speed[j], initial_safe_speed_mps(ahead[lane][0] - x - self.human.length_m, ahead[lane][1]))
+            ahead[lane] = (x, speed[j])
         out = []
-        for n, veh in enumerate(sorted(placed, key=lambda p: (p[2], p[4], p[5]))):
-            _, x, k, eid, ln, pos, v_meas, free = veh
+        for n, j in enumerate(sorted(range(len(placed)), key=lambda j: (placed[j][2], placed[j][4], placed[j][5]))):
+            _, _, k, eid, ln, pos, v_meas, free = placed[j]
             dests = self._destinations(C.x_to_mm(self.x0 + self.edge_x[eid][0]))
             if eid in self.exit_mm:
                 # the edge's own exit only from lane 0, which takes the exit's share of all four
                 # lanes (up to all of lane 0), so as many vehicles leave there as the share says
+                own = min(1.0, C.LANES * dict(dests)[self.exit_edge[eid]]) if ln == 0 else 0.0
                 past = self._destinations(self.exit_mm[eid])   # the off-ramps past this edge's own
-                own = min(1.0, C.LANES * dests[0][1]) if ln == 0 else 0.0
                 dests = [(self.exit_edge[eid], own)] + [(d, (1.0 - own) * sh) for d, sh in past]
             frac = ((n * 0.618034) % 1.0)   # golden-ratio sequence over the shares
             acc, did = 0.0, dests[-1][0]
@@ -218,13 +216,13 @@ class Network:
                 if frac < acc:
                     did = d
                     break
-            v = speed[veh[1:]]
             # SUMO refuses a depart speed above the vehicle's own desired speed (lane speed x
             # its drawn speed factor): where the measured speed could exceed that (free flow) a
-            # vehicle starts at its desired speed, in congestion or behind it at the measured or
-            # safe one (below every desired speed).
-            # (rounded down: never above the safe speed)
-            depart_speed = "desired" if free and v >= v_meas else "%.2f" % (math.floor(100.0 * min(v, lowest_desired_mps)) / 100.0)
+            # vehicle starts at its desired speed, in congestion or behind a slower one at the
+            # measured or safe speed (below every desired speed; rounded down, never above it).
+            v = speed[j]
+            depart_speed = ("desired" if free and v >= v_meas
+                            else "%.2f" % (math.floor(100.0 * min(v, lowest_desired_mps)) / 100.0))
             # insertionChecks none: placed exactly as measured (SUMO would otherwise hold back
             # the vehicles closer than its own model's safe gap and insert them later).
             out.append('<trip %s/>' % _attrs(id="i_%d_%s_%d" % (k, did, n), type="mix", depart="0.00",
