@@ -195,6 +195,10 @@ TEST(Params, OverridesRefuseUnknownNamesAndValuesNotOfTheirKind) {
       {"prevailing_speed_estimator/min_observations", -1.0},
       {"prevailing_speed_estimator/openpilot_score_hold", 2.0},
       {"speed_controller/cbf_t_min_s", nan},
+      {"speed_controller/cbf_t_min_s", std::numeric_limits<double>::infinity()},
+      {"speed_controller/cbf_s_min_m", -std::numeric_limits<double>::infinity()},
+      {"prevailing_speed_estimator/min_observations", std::numeric_limits<double>::infinity()},
+      {"prevailing_speed_estimator/min_observations", nan},
       {"speed_controller/cbf_t_min_s", 0.4},               // documented range [0.5, 5]
       {"speed_controller/cbf_s_min_m", 51.0},              // [2, 50]
   };
