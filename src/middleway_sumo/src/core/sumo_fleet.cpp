@@ -154,26 +154,27 @@ void SumoFleetRun::control(double stamp_s, const std::vector<double>& limits_mps
   sample_x_.clear();
   sample_v_.clear();
   controlled_out_.clear();
-  ids_ = libsumo::Vehicle::getIDList();
-  for (const std::string& vid : ids_) {
-    const auto it = vehicles_.find(vid);
-    if (it == vehicles_.end()) continue;  // not departed in this run's records
+  // The departed vehicles, each on the road unless teleporting (its road then reads ""): the
+  // vehicles Vehicle::getIDList would give, in its order.
+  for (const auto& [vid, veh] : vehicles_) {
+    std::string road = libsumo::Vehicle::getRoadID(vid);
+    if (road.empty()) continue;
     const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(vid);
     ms::FleetTrafficVehicle t;
-    t.id = it->second.id;
+    t.id = veh.id;
     t.x_m = p.x;
     t.y_m = p.y;
     t.speed_mps = libsumo::Vehicle::getSpeed(vid);
     t.accel_mps2 = std::nan("");  // read below where the fleet uses it: a controlled vehicle's follower
-    roads_.push_back(libsumo::Vehicle::getRoadID(vid));
-    const std::string& road = roads_.back();
-    t.radar_visible = startsWithOneOf(road, config_.visible_roads);
-    if (sample && startsWithOneOf(road, config_.sampled_roads)) {
+    roads_.push_back(std::move(road));
+    const std::string& road_now = roads_.back();
+    t.radar_visible = startsWithOneOf(road_now, config_.visible_roads);
+    if (sample && startsWithOneOf(road_now, config_.sampled_roads)) {
       sample_x_.push_back(t.x_m);
       sample_v_.push_back(t.speed_mps);
     }
     traffic_of_id_[std::size_t(t.id)] = int(traffic_.size());
-    if (it->second.controlled) {
+    if (veh.controlled) {
       ms::FleetControlledInput in;
       in.traffic_index = int(traffic_.size());
       inputs_.push_back(in);

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -121,13 +122,14 @@ class SumoFleetRun {
   };
   SumoFleetConfig config_;
   middleway_sim::Fleet fleet_;
-  std::unordered_map<std::string, Vehicle> vehicles_;  // in the network now
+  // In the network now. Ordered by id as SUMO's own vehicle dictionary is, so iterating it
+  // visits the vehicles in Vehicle::getIDList's order without that list's string copies.
+  std::map<std::string, Vehicle> vehicles_;
   std::vector<std::string> names_;                     // by fleet id
   int controlled_now_ = 0;
   bool open_ = true;
   double t_s_ = 0.0;
   // scratch of a step
-  std::vector<std::string> ids_;
   std::vector<middleway_sim::FleetTrafficVehicle> traffic_;
   std::vector<middleway_sim::FleetControlledInput> inputs_;
   std::vector<int> traffic_of_id_;  // fleet id -> index in traffic_, -1 when absent
