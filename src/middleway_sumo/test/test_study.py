@@ -1,7 +1,8 @@
 """middleway_sumo end to end on a short network (MM 61.0 -> 59.0, 3.2 km, 07:00 + 120 s of the
 real 2024-07-08 morning): no collision at p = 0, 0.1, 1; at p = 1 the controlled vehicles
 keep to the posted limit; the same sweep on 2 Ray workers and serially gives the same table;
-bad arguments exit 2 with a message; a failing run is recorded and the sweep goes on."""
+bad arguments exit 2 with a message; a failing run is recorded and the sweep goes on; plot_study's
+lines start every style at the humans-only p = 0 runs."""
 import csv
 import os
 import subprocess
@@ -271,3 +272,33 @@ class RadarSeed(unittest.TestCase):
         self.assertEqual(self.crc32(b"123456789"), 0xCBF43926)   # the standard's check value
         for seed, vid in ((1, "s0"), (7, "c_3_m21_12"), (123456, "i_1_off65.765_1")):
             self.assertEqual(radar_seed(seed, vid), self.crc32(("%d/%s" % (seed, vid)).encode()))
+
+
+class PlotSeries(unittest.TestCase):
+    """plot_study's lines (study.series): the mean over seeds with the bar to the lowest and
+    highest seed, and the humans-only p = 0 runs at the start of every style's line however the
+    sweep ran them (once, or once per style). Expected values by hand."""
+
+    @staticmethod
+    def row(p, style, seed, v, error=""):
+        return {"penetration": str(p), "style": style, "seed": str(seed), "mean_speed_mps": str(v), "error": error}
+
+    def test_p0_once_starts_every_line(self):
+        from middleway_sumo.core.study import series
+        rows = [self.row(0, "normal", 1, 10.0), self.row(0, "normal", 2, 13.0),
+                self.row(0.1, "sport", 1, 8.0), self.row(0.1, "sport", 2, 9.0), self.row(0.1, "normal", 1, 7.0),
+                self.row(0.1, "normal", 2, 99.0, error="boom"), self.row(0.5, "sport", 1, "nan")]
+        s = series(rows, "mean_speed_mps")
+        self.assertEqual(sorted(s), ["normal", "sport"])
+        ps, ys, lo, hi = s["sport"]
+        self.assertEqual(ps, [0.0, 0.1])
+        for got, want in zip(ys + lo + hi, [11.5, 8.5, 1.5, 0.5, 1.5, 0.5]):
+            self.assertAlmostEqual(got, want, places=12)
+        self.assertEqual(s["normal"][0], [0.0, 0.1])
+        self.assertAlmostEqual(s["normal"][1][1], 7.0, places=12)   # the failed seed 2 left out
+
+    def test_p0_per_style_gives_the_same_lines(self):
+        from middleway_sumo.core.study import series
+        rows = [self.row(0, st, seed, v) for st in ("sport", "normal", "eco") for seed, v in ((1, 10.0), (2, 13.0))]
+        for st, (ps, ys, lo, hi) in series(rows, "mean_speed_mps").items():
+            self.assertEqual((ps, ys, lo, hi), ([0.0], [11.5], [1.5], [1.5]), st)

@@ -22,6 +22,28 @@ COLUMNS = ["day", "penetration", "style", "seed", "controller_params", "duration
            "error"]
 
 
+def series(rows, metric):
+    """One metric of a study's rows against p, per style: {style: (ps, means, below, above)}, the
+    mean over seeds and the distances from it down to the lowest and up to the highest seed. A
+    p = 0 run has no controlled vehicle, so its style does not matter: the p = 0 runs of every
+    style (one or all three, as the sweep ran them) start every style's line. Failed runs and
+    missing values are left out."""
+    ok = [r for r in rows if not r.get("error") and r.get(metric, "") not in ("", "nan")]
+    humans = [float(r[metric]) for r in ok if float(r["penetration"]) == 0.0]
+    out = {}
+    for style in sorted({r["style"] for r in ok}):
+        pts = {0.0: list(humans)} if humans else {}
+        for r in ok:
+            p = float(r["penetration"])
+            if r["style"] == style and p > 0.0:
+                pts.setdefault(p, []).append(float(r[metric]))
+        ps = sorted(pts)
+        means = [sum(pts[p]) / len(pts[p]) for p in ps]
+        out[style] = (ps, means, [max(0.0, m - min(pts[p])) for p, m in zip(ps, means)],
+                      [max(0.0, max(pts[p]) - m) for p, m in zip(ps, means)])
+    return out
+
+
 def derive_schedule(tool, rds_path, gantries, out, t0_offset_s, duration_s):
     r = subprocess.run([tool, "--rds", rds_path, "--gantries", gantries, "--out", out,
                         "--start-offset", "%.1f" % t0_offset_s, "--duration", "%.1f" % duration_s],
