@@ -166,6 +166,44 @@ class ResumeOlderTable(unittest.TestCase):
         self.assertEqual(got[2], ["2"] * (len(old) - 1) + [""])
 
 
+
+class Interrupt(unittest.TestCase):
+    """SIGTERM (kill's default) stops a sweep, serial or on Ray, with one line saying how far it
+    got and exit 128 + 15; the row of the run that ended stays, and the same command resumes.
+    Before, Ray's handler ended the driver with a stack dump and exit 1."""
+
+    def interrupt_and_resume(self, workers):
+        import signal
+        import time
+        with tempfile.TemporaryDirectory() as d:
+            args = [sys.executable, STUDY] + WINDOW + ["--penetration", "0,1", "--style", "normal", "--seeds", "1",
+                                                      "--out", d, "--workers", workers]
+            proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            path = os.path.join(d, "results.csv")
+            deadline = time.time() + 300
+            while time.time() < deadline and proc.poll() is None:
+                if os.path.exists(path) and len(rows(d)) == 1:
+                    break
+                time.sleep(0.2)
+            self.assertIsNone(proc.poll(), "the sweep ended before the first run's row appeared")
+            proc.send_signal(signal.SIGTERM)
+            _, err = proc.communicate(timeout=120)
+            self.assertEqual(proc.returncode, 128 + signal.SIGTERM, err[-2000:])
+            self.assertIn("interrupted (SIGTERM): 1 of 2 runs done in %s; the same command resumes" % path, err)
+            self.assertNotIn("logging.cc", err)
+            got = rows(d)
+            self.assertEqual([(r["penetration"], r["error"]) for r in got], [("0", "")])
+            again = subprocess.run(args, capture_output=True, text=True, timeout=600)
+            self.assertEqual(again.returncode, 0, again.stderr[-2000:])
+            self.assertIn("1 runs already in", again.stderr)
+            self.assertEqual([(r["penetration"], r["error"]) for r in rows(d)], [("0", ""), ("1", "")])
+
+    def test_serial(self):
+        self.interrupt_and_resume("0")
+
+    def test_ray(self):
+        self.interrupt_and_resume("1")
+
 if __name__ == "__main__":
     unittest.main()
 

@@ -3,6 +3,7 @@ rows appended to DIR/results.csv as runs end; a rerun skips the rows already the
 import csv
 import math
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -161,8 +162,35 @@ def check_ray_address(addr):
         raise ConnectionError("Ray address %s unreachable: %s" % (addr, e))
 
 
+class Interrupted(BaseException):
+    """The sweep was stopped by SIGINT or SIGTERM; the rows of the runs that ended are kept. A
+    BaseException, as KeyboardInterrupt is, so that a run's own error handling does not record
+    it as the run's failure."""
+
+    def __init__(self, signum):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def _interrupt(signum, _frame):
+    raise Interrupted(signum)
+
+
 def sweep(specs, results_csv, workers=0, ray_address=None):
-    """Runs the specs not yet in results_csv. workers=0: serially in this process."""
+    """Runs the specs not yet in results_csv. workers=0: serially in this process. SIGINT and
+    SIGTERM stop it with Interrupted (the runs under way are dropped, to be run again by a
+    rerun), on Ray too, whose own handlers end the process with a stack dump. A signal ignored
+    when this started (SIGINT of a background job) stays ignored."""
+    caught = [sig for sig in (signal.SIGINT, signal.SIGTERM) if signal.getsignal(sig) is not signal.SIG_IGN]
+    before = {sig: signal.signal(sig, _interrupt) for sig in caught}
+    try:
+        return _sweep(specs, results_csv, workers, ray_address, caught)
+    finally:
+        for sig, h in before.items():
+            signal.signal(sig, h if h is not None else signal.SIG_DFL)  # None: a handler set outside Python
+
+
+def _sweep(specs, results_csv, workers, ray_address, caught):
     done = load_done(results_csv)
     todo = [s for s in specs if key_of(s) not in done]
     skipped = len(specs) - len(todo)
@@ -188,13 +216,18 @@ def sweep(specs, results_csv, workers=0, ray_address=None):
     else:
         ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False,
                  runtime_env={"env_vars": {"PYTHONPATH": os.environ.get("PYTHONPATH", "")}})
+    # Over Ray's handlers. Ray's wait runs in native code, which cannot take an exception from a
+    # handler: the signal is noted and the loop stops after the wait.
+    stop = []
+    for sig in caught:
+        signal.signal(sig, lambda signum, _frame: stop.append(signum))
     try:
         remote = ray.remote(num_cpus=1, max_retries=0)(run_task)
         pending = {remote.remote(s): s for s in todo}
         while pending:
             running = min(len(pending), int(ray.available_resources().get("CPU", 0)) or len(pending))
             progress(finished, min(len(pending), workers or running), len(pending) - min(len(pending), workers or running), failed)
-            ready, _ = ray.wait(list(pending), num_returns=1, timeout=5.0)
+            ready, _ = ray.wait(list(pending), num_returns=1, timeout=1.0)
             for ref in ready:
                 s = pending.pop(ref)
                 try:
@@ -206,6 +239,8 @@ def sweep(specs, results_csv, workers=0, ray_address=None):
                 failed += bool(row.get("error"))
                 append_row(results_csv, row)
                 finished += 1
+            if stop:
+                raise Interrupted(stop[0])
         progress(finished, 0, 0, failed)
         sys.stderr.write("\n")
     finally:
