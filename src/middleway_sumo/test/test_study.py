@@ -167,6 +167,65 @@ class ResumeOlderTable(unittest.TestCase):
 
 
 
+class ToolsRefuseBadArguments(unittest.TestCase):
+    """Every tool that takes the RDS window (core/args.py) refuses a bad one with exit 2 and one
+    line naming the flag, before it simulates anything; the tools that write results refuse to
+    replace a user's earlier ones. The file's span, 06:00:30-10:00 local, is from the file."""
+    TOOLS = {"study": ["--penetration", "0.1"], "collisions": [], "station_fit": [], "benchmark": []}
+    CASES = [(["--start", "25:00"], "--start '25:00': expected HH:MM"),
+             (["--start", "7"], "--start '7': expected HH:MM"),
+             (["--start", "05:00"], "--start 05:00 outside the file's time span (06:00:30-10:00:00 local)"),
+             (["--duration", "-5"], "--duration -5: must be > 0 s"),
+             (["--duration", "nan"], "--duration nan: must be > 0 s"),
+             (["--start", "09:50", "--duration", "1200"], "--duration 1200: the window ends after the file's last bin"),
+             (["--mm-hi", "59", "--mm-lo", "61"], "--mm-hi/--mm-lo 59/61: need 53.3 <= lo < hi <= 70.1"),
+             (["--mm-hi", "80"], "--mm-hi/--mm-lo 80/"),
+             (["--mm-hi", "nan"], "--mm-hi/--mm-lo nan/"),
+             (["--penetration", "1.5"], "--penetration 1.5 outside [0, 1]"),
+             (["--penetration", "nan"], "--penetration nan outside [0, 1]"),
+             (["--rds", "/nonexistent.csv"], "--rds /nonexistent.csv: no such file")]
+
+    def tool(self, name, *args):
+        return subprocess.run([sys.executable, os.path.join(HERE, "..", "tools", name)] + list(args),
+                              capture_output=True, text=True, timeout=120)
+
+    def test_bad_window(self):
+        with tempfile.TemporaryDirectory() as d:
+            garbage = os.path.join(d, "garbage.csv")
+            with open(garbage, "w") as f:
+                f.write("not,an,rds,file\n1,2,3,4\n")
+            cases = self.CASES + [(["--rds", garbage], "--rds: ")]
+            for name, base in self.TOOLS.items():
+                for extra, msg in cases:
+                    args = ["--rds", RDS, "--start", "07:00", "--duration", "60"] + base + extra
+                    if name != "benchmark":
+                        args += ["--out", os.path.join(d, "out")]
+                    r = self.tool(name, *args)
+                    self.assertEqual(r.returncode, 2, (name, extra, r.stderr))
+                    lines = r.stderr.strip().splitlines()
+                    self.assertEqual(len(lines), 1, (name, extra, r.stderr))
+                    self.assertTrue(lines[0].startswith(name + ": "), (name, lines))
+                    self.assertIn(msg, r.stderr, (name, extra))
+                self.assertFalse(os.path.exists(os.path.join(d, "out")), name)   # refused before writing anything
+
+    def test_earlier_results_kept(self):
+        with tempfile.TemporaryDirectory() as d:
+            for name, base, old in (("collisions", ["--rds", RDS], "collisions.csv"),
+                                    ("station_fit", ["--rds", RDS], "time_space.png"),
+                                    ("string_scenario", ["--variant", "ahead"], "string_ahead.csv"),
+                                    ("plot_study", [os.path.join(d, "results.csv")], "study.png")):
+                out = os.path.join(d, name)
+                os.makedirs(out)
+                with open(os.path.join(out, old), "w") as f:
+                    f.write("a user's result\n")
+                r = self.tool(name, *base, "--out", out)
+                self.assertEqual(r.returncode, 2, (name, r.stderr))
+                self.assertEqual(r.stderr.strip(), "%s: --out %s: %s exists (add --force to replace it)" % (name, out, old))
+                with open(os.path.join(out, old)) as f:
+                    self.assertEqual(f.read(), "a user's result\n", name)
+                self.assertEqual(os.listdir(out), [old], name)
+
+
 class Interrupt(unittest.TestCase):
     """SIGTERM (kill's default) stops a sweep, serial or on Ray, with one line saying how far it
     got and exit 128 + 15; the row of the run that ended stays, and the same command resumes.
