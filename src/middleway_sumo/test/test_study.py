@@ -99,13 +99,23 @@ class Study(unittest.TestCase):
                  (["--penetration", "0", "--controller-param", "speed_controller/kp=fast"], "expected NAME=NUMBER"),
                  # the table in self.serial holds the car's own laws: no runs of a variant added to it
                  (["--penetration", "0", "--controller-param", "speed_controller/cbf_t_min_s=1",
-                   "--out", self.serial], "use another --out")]
+                   "--out", self.serial], "use another --out"),
+                 # nor runs of another window or span: the key (day, p, style, seed) would take
+                 # them as done
+                 (["--penetration", "0", "--start", "07:01", "--out", self.serial],
+                  "--out %s holds runs of --start 07:00:00 (this command: --start 07:01:00): use another --out" % self.serial),
+                 (["--penetration", "0", "--duration", "60", "--mm-lo", "59.5", "--out", self.serial],
+                  "holds runs of --duration 120, --mm-lo 59 (this command: --duration 60, --mm-lo 59.5)")]
+        with open(os.path.join(self.serial, "results.csv")) as f:
+            table = f.read()
         for extra, msg in cases:
             args = WINDOW + ["--out", out] + extra
             r = study(*args)
             self.assertEqual(r.returncode, 2, (extra, r.stderr))
             self.assertIn(msg, r.stderr, extra)
             self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+        with open(os.path.join(self.serial, "results.csv")) as f:
+            self.assertEqual(f.read(), table)
 
 
 class DesignVariant(unittest.TestCase):

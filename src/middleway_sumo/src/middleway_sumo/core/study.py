@@ -1,6 +1,9 @@
 """The penetration sweep: one run per (day, p, style, seed), each a Ray task (or in process),
 rows appended to DIR/results.csv as runs end; a rerun skips the rows already there."""
 import csv
+import datetime
+import hashlib
+import json
 import math
 import os
 import signal
@@ -88,6 +91,54 @@ def check_variant(results_csv, controller_params):
     if other:
         raise ValueError("%s holds runs with controller params %r, not %r: use another --out" % (
             results_csv, sorted(other)[0], want))
+
+
+SETTINGS = "sweep.json"   # next to results.csv: what its runs are of, beyond the row's key
+
+
+def sweep_settings(rds_path, t0_unix, duration_s, mm_hi, mm_lo, controller_params):
+    """What every run of one table shares besides its key (day, p, style, seed): the RDS file
+    (by content), the window and the span, the design variant."""
+    with open(rds_path, "rb") as f:
+        digest = hashlib.sha256(f.read()).hexdigest()
+    return {"rds_sha256": digest, "start_unix": float(t0_unix), "duration_s": float(duration_s),
+            "mm_hi": float(mm_hi), "mm_lo": float(mm_lo), "controller_params": variant_text(controller_params)}
+
+
+def _setting_text(name, value):
+    """A setting as the flag that gave it."""
+    if name == "start_unix":
+        return "--start %s" % datetime.datetime.utcfromtimestamp(value + C.CDT_OFFSET_S).strftime("%H:%M:%S")
+    if name == "rds_sha256":
+        return "an RDS file of sha256 %s" % value[:12]
+    if name == "controller_params":
+        return "--controller-param %r" % value
+    return "--%s %g" % ({"duration_s": "duration", "mm_hi": "mm-hi", "mm_lo": "mm-lo"}[name], value)
+
+
+def check_settings(out_dir, settings):
+    """A table holds one sweep: refuses to resume into DIR when its runs were of another RDS
+    file, window, span or variant (the key alone would take them as done, and the table would
+    mix them); otherwise records the settings (a table without them, written before they were
+    kept, takes this command's)."""
+    path = os.path.join(out_dir, SETTINGS)
+    if os.path.exists(path) and os.path.exists(os.path.join(out_dir, "results.csv")):
+        try:
+            with open(path) as f:
+                have = json.load(f)
+        except (OSError, ValueError) as e:
+            raise ValueError("%s: unreadable (%s): use another --out" % (path, e))
+        diff = [k for k in settings if have.get(k) != settings[k]]
+        if diff:
+            raise ValueError("--out %s holds runs of %s (this command: %s): use another --out" % (
+                out_dir, ", ".join(_setting_text(k, have[k]) if k in have else k + " unknown" for k in diff),
+                ", ".join(_setting_text(k, settings[k]) for k in diff)))
+        return
+    os.makedirs(out_dir, exist_ok=True)
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(settings, f, indent=1, sort_keys=True)
+    os.replace(tmp, path)
 
 
 def run_task(spec):
