@@ -218,6 +218,14 @@ class ToolsRefuseBadArguments(unittest.TestCase):
                     self.assertIn(msg, r.stderr, (name, extra))
                 self.assertFalse(os.path.exists(os.path.join(d, "out")), name)   # refused before writing anything
 
+    def test_station_fit_needs_more_than_the_warmup(self):
+        # its RMSE leaves out the first 10 bins of 30 s: a shorter window would compare nothing
+        with tempfile.TemporaryDirectory() as d:
+            r = self.tool("station_fit", "--rds", RDS, "--start", "07:00", "--duration", "320", "--out", d)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertEqual(r.stderr.strip(), "station_fit: --duration 320: the comparison leaves out the first "
+                                           "300 s (warm-up): need at least 330 s")
+
     def test_earlier_results_kept(self):
         with tempfile.TemporaryDirectory() as d:
             for name, base, old in (("collisions", ["--rds", RDS], "collisions.csv"),

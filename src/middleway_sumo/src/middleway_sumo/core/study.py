@@ -201,6 +201,19 @@ def progress(done, running, left, failed):
     sys.stderr.flush()
 
 
+def run_progress(prog, duration_s):
+    """progress for simulation.run in the one-run tools (collisions, station_fit): one stderr
+    line, rewritten each simulated minute; the caller ends it with a newline."""
+    wall0 = time.perf_counter()
+
+    def show(t_sim_s, _cost, counts):
+        sys.stderr.write("\r%s: %.0f of %.0f s simulated (%.0f %%), %.0f s wall, %d collisions so far " % (
+            prog, t_sim_s, duration_s, 100.0 * t_sim_s / duration_s, time.perf_counter() - wall0,
+            counts["collisions"]))
+        sys.stderr.flush()
+    return show
+
+
 def check_ray_address(addr):
     if addr == "auto":
         return
