@@ -128,6 +128,8 @@ def check_settings(out_dir, settings):
                 have = json.load(f)
         except (OSError, ValueError) as e:
             raise ValueError("%s: unreadable (%s): use another --out" % (path, e))
+        if not isinstance(have, dict):
+            raise ValueError("%s: not a sweep's settings: use another --out" % path)
         diff = [k for k in settings if have.get(k) != settings[k]]
         if diff:
             raise ValueError("--out %s holds runs of %s (this command: %s): use another --out" % (
