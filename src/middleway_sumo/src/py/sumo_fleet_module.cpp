@@ -224,6 +224,12 @@ PYBIND11_MODULE(sumo_fleet, m) {
              return d;
            },
            py::arg("lead_range_m"), "every vehicle: (road, y, speed, SUMO's leader id or '', its gap)")
+      .def("teleports",
+           [](const mw::SumoFleetRun&) {
+             return py::make_tuple(libsumo::Simulation::getStartingTeleportIDList(),
+                                   libsumo::Simulation::getEndingTeleportIDList());
+           },
+           "the last step's vehicles that began a teleport and those that ended one (SUMO's lists)")
       .def("lane_length", [](const mw::SumoFleetRun&, const std::string& lane) { return libsumo::Lane::getLength(lane); })
       .def("edge_lanes",
            [](const mw::SumoFleetRun&, const std::string& lane) {
