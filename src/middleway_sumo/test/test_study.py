@@ -185,14 +185,17 @@ class ToolsRefuseBadArguments(unittest.TestCase):
     CASES = [(["--start", "25:00"], "--start '25:00': expected HH:MM"),
              (["--start", "7"], "--start '7': expected HH:MM"),
              (["--start", "05:00"], "--start 05:00 outside the file's time span (06:00:30-10:00:00 local)"),
-             (["--duration", "-5"], "--duration -5: must be > 0 s"),
-             (["--duration", "nan"], "--duration nan: must be > 0 s"),
+             (["--duration", "-5"], "--duration -5: must be finite and > 0 s"),
+             (["--duration", "nan"], "--duration nan: must be finite and > 0 s"),
+             (["--duration", "inf"], "--duration inf: must be finite and > 0 s"),
              (["--start", "09:50", "--duration", "1200"], "--duration 1200: the window ends after the file's last bin"),
              (["--mm-hi", "59", "--mm-lo", "61"], "--mm-hi/--mm-lo 59/61: need 53.3 <= lo < hi <= 70.1"),
              (["--mm-hi", "80"], "--mm-hi/--mm-lo 80/"),
              (["--mm-hi", "nan"], "--mm-hi/--mm-lo nan/"),
+             (["--mm-lo=-inf"], "/-inf: need 53.3 <= lo < hi <= 70.1"),
              (["--penetration", "1.5"], "--penetration 1.5 outside [0, 1]"),
              (["--penetration", "nan"], "--penetration nan outside [0, 1]"),
+             (["--penetration", "inf"], "--penetration inf outside [0, 1]"),
              (["--rds", "/nonexistent.csv"], "--rds /nonexistent.csv: no such file")]
 
     def tool(self, name, *args):

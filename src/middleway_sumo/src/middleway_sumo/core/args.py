@@ -45,7 +45,7 @@ def window(data, start=None, duration_s=None):
     if duration_s is None:
         duration_s = last - t0
     elif not (math.isfinite(duration_s) and duration_s > 0):
-        raise BadArgument("--duration %g: must be > 0 s" % duration_s)
+        raise BadArgument("--duration %g: must be finite and > 0 s" % duration_s)
     if t0 + duration_s > last + 1:
         raise BadArgument("--duration %g: the window ends after the file's last bin (%s)" % (
             duration_s, _span_text(first, last)))
