@@ -1,16 +1,24 @@
 """The checks that the package's tools (study, collisions, station_fit, benchmark) make of the
 arguments they share: the RDS file, the window in the corridor's local time, the corridor's
 span and the penetration. Each raises BadArgument with one line naming the flag, which the
-tool prints before it exits 2."""
+tool prints with fail()."""
 import datetime
 import math
 import os
+import sys
 
 from middleway_sumo.core import corridor as C
 
 
 class BadArgument(ValueError):
     """One line: the flag and what is wrong with its value."""
+
+
+def fail(prog, msg):
+    """A tool's refusal: one line "prog: msg" on stderr and exit 2, argparse's code for bad usage
+    (nothing has been simulated or written at that point)."""
+    sys.stderr.write("%s: %s\n" % (prog, msg))
+    sys.exit(2)
 
 
 def rds(path, prog):
