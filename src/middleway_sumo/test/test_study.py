@@ -221,6 +221,17 @@ class ToolsRefuseBadArguments(unittest.TestCase):
                     self.assertIn(msg, r.stderr, (name, extra))
                 self.assertFalse(os.path.exists(os.path.join(d, "out")), name)   # refused before writing anything
 
+    def test_collisions_time_to_teleport(self):
+        # SUMO reads any negative value as "never"; the tool accepts -1 only, so a typo such as
+        # -300 for 300 is refused instead of switching teleports off
+        with tempfile.TemporaryDirectory() as d:
+            for v in ("0", "-300", "nan", "inf"):
+                r = self.tool("collisions", "--rds", RDS, "--out", os.path.join(d, "out"), "--time-to-teleport=" + v)
+                self.assertEqual(r.returncode, 2, (v, r.stderr))
+                self.assertEqual(r.stderr.strip(), "collisions: --time-to-teleport %s: must be -1 (never) or finite "
+                                                   "and > 0 s" % v)
+            self.assertFalse(os.path.exists(os.path.join(d, "out")))
+
     def test_station_fit_needs_more_than_the_warmup(self):
         # its RMSE leaves out the first 10 bins of 30 s: a shorter window would compare nothing
         with tempfile.TemporaryDirectory() as d:

@@ -36,6 +36,13 @@ def rds(path, prog):
     return data
 
 
+def time_to_teleport(s):
+    """SUMO's time-to-teleport: a finite number of seconds > 0, or -1 (never teleport)."""
+    if not (s == -1 or (math.isfinite(s) and s > 0)):
+        raise BadArgument("--time-to-teleport %g: must be -1 (never) or finite and > 0 s" % s)
+    return s
+
+
 def window(data, start=None, duration_s=None):
     """(t0_unix, duration_s) of the window from local time `start` ("HH:MM"; None: the file's
     first bin) lasting duration_s (None: to the file's last bin), inside the file's span."""

@@ -46,6 +46,9 @@ SPEED_MODE_MERGE = 31          # all of SUMO's checks on
 # car leave gaps no ACC braking (-3.5 m/s^2) closes.
 # The cost timers: this process's CPU time, so the costs (and their ratio) do not count the
 # time other processes on a shared machine hold the core.
+# SUMO teleports a vehicle that has not moved for this long to a later edge of its route
+# (SUMO's default, kept: without it a jam at p = 1 can lock for good); -1: never
+TIME_TO_TELEPORT_S = 300.0
 CLOCK = time.process_time
 PROGRESS_EVERY = 600           # steps between two progress calls (one simulated minute)
 
@@ -67,6 +70,7 @@ class RunConfig:
     # a design variant of the car's laws: {"<nodelet>/<parameter>": value} as in the controller's
     # config/middleway.yaml (e.g. "speed_controller/cbf_t_min_s"); empty: the car's own numbers
     controller_params: dict = dataclasses.field(default_factory=dict)
+    time_to_teleport_s: float = TIME_TO_TELEPORT_S
 
 
 def load_schedule(path):
@@ -180,7 +184,7 @@ def run(cfg: RunConfig, trace=None, progress=None, observer=None):
                  "--step-length", str(STEP_S), "--seed", str(cfg.seed), "--begin", "0", "--end", str(dur),
                  "--collision.action", "remove", "--collision.check-junctions", "true",
                  "--collision.mingap-factor", "0", "--no-step-log", "true", "--no-warnings", "true",
-                 "--time-to-teleport", "300", "--default.speeddev", "0"]
+                 "--time-to-teleport", "%g" % cfg.time_to_teleport_s, "--default.speeddev", "0"]
     m = Metrics()
     x_end = net.x(cfg.mm_lo)
     seg_m = 1000.0
