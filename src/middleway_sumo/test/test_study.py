@@ -72,6 +72,12 @@ class Study(unittest.TestCase):
         self.assertEqual(len(ok), 2)
         self.assertEqual(ok, serial)
 
+    def test_progress_within_a_run(self):
+        # a run reports each simulated minute: the 120 s window's first run is half done after
+        # one, while the other two wait
+        self.assertIn("] 0 done (0 failed), 1 running (50 %), 2 left", self.r_serial.stderr)
+        self.assertIn("] 2 done (0 failed), 1 running (100 %), 0 left", self.r_serial.stderr)
+
     def test_rerun_skips_done_runs(self):
         r = study(*WINDOW, "--penetration", "0,0.1,1", "--style", "normal", "--seeds", "1",
                   "--out", self.serial, "--workers", "0")

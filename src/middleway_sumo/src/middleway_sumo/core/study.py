@@ -143,8 +143,9 @@ def check_settings(out_dir, settings):
     os.replace(tmp, path)
 
 
-def run_task(spec):
-    """One run; never raises: a failure is a row with its error."""
+def run_task(spec, report=None):
+    """One run; never raises: a failure is a row with its error. report(key, share): called once
+    per simulated minute with the share of the run's window simulated so far."""
     row = {"day": spec["day"], "penetration": spec["penetration"], "style": spec["style"], "seed": spec["seed"],
            "controller_params": variant_text(spec.get("controller_params"))}
     try:
@@ -156,7 +157,9 @@ def run_task(spec):
                             start_unix=spec["start_unix"], duration_s=spec["duration_s"],
                             mm_hi=spec["mm_hi"], mm_lo=spec["mm_lo"],
                             controller_params=dict(spec.get("controller_params") or {}))
-            out = run(cfg)
+            key = key_of(spec)
+            show = (lambda t_sim_s, _cost, _counts: report(key, t_sim_s / spec["duration_s"])) if report else None
+            out = run(cfg, progress=show)
             out.pop("_cost", None)
             row.update(out)
     except Exception as e:  # recorded, the sweep goes on
@@ -194,13 +197,30 @@ def append_row(path, row):
         os.fsync(f.fileno())
 
 
-def progress(done, running, left, failed):
+def progress(done, running, left, failed, shares=()):
+    """The sweep's progress line: runs done, running (with the share of each one's window
+    simulated so far, once it has reported: a run of hours shows it is moving) and left."""
     n = done + running + left
     width = 30
     filled = int(width * done / max(1, n))
-    sys.stderr.write("\r[%s%s] %d done (%d failed), %d running, %d left " % (
-        "#" * filled, "." * (width - filled), done, failed, running, left))
+    within = " (%s)" % ", ".join("%.0f %%" % (100.0 * x) for x in sorted(shares, reverse=True)) if shares else ""
+    sys.stderr.write("\r[%s%s] %d done (%d failed), %d running%s, %d left " % (
+        "#" * filled, "." * (width - filled), done, failed, running, within, left))
     sys.stderr.flush()
+
+
+class ProgressBoard:
+    """Where the runs report how far they got (run_task's report): a plain object serially, a
+    Ray actor on a cluster, so that a run on another machine reports to the driver too."""
+
+    def __init__(self):
+        self.shares = {}
+
+    def report(self, key, share):
+        self.shares[key] = share
+
+    def running(self):
+        return dict(self.shares)
 
 
 def run_progress(prog, duration_s):
@@ -267,7 +287,8 @@ def _sweep(specs, results_csv, workers, ray_address, caught):
     if workers == 0 and ray_address is None:
         for i, s in enumerate(todo):
             progress(finished, 1, len(todo) - finished - 1, failed)
-            row = run_task(s)
+            row = run_task(s, report=lambda _key, share: progress(finished, 1, len(todo) - finished - 1, failed,
+                                                                 [share]))
             failed += bool(row.get("error"))
             append_row(results_csv, row)
             finished += 1
@@ -289,13 +310,23 @@ def _sweep(specs, results_csv, workers, ray_address, caught):
         signal.signal(sig, lambda signum, _frame: stop.append(signum))
     try:
         remote = ray.remote(num_cpus=1, max_retries=0)(run_task)
-        pending = {remote.remote(s): s for s in todo}
+        board = ray.remote(num_cpus=0)(ProgressBoard).remote()
+        report = lambda key, share: board.report.remote(key, share)  # noqa: E731 (pickled to the workers)
+        pending = {remote.remote(s, report): s for s in todo}
+        ended = set()
+        reported = {}
         while pending:
             running = min(len(pending), int(ray.available_resources().get("CPU", 0)) or len(pending))
-            progress(finished, min(len(pending), workers or running), len(pending) - min(len(pending), workers or running), failed)
+            progress(finished, min(len(pending), workers or running), len(pending) - min(len(pending), workers or running),
+                     failed, [x for k, x in reported.items() if k not in ended])
             ready, _ = ray.wait(list(pending), num_returns=1, timeout=1.0)
+            try:
+                reported = ray.get(board.running.remote(), timeout=5.0)
+            except ray.exceptions.GetTimeoutError:
+                pass   # the line keeps the shares it had
             for ref in ready:
                 s = pending.pop(ref)
+                ended.add(key_of(s))
                 try:
                     row = ray.get(ref)
                 except Exception as e:  # the worker died
