@@ -437,3 +437,26 @@ class PlotSeries(unittest.TestCase):
         rows = [self.row(0, st, seed, v) for st in ("sport", "normal", "eco") for seed, v in ((1, 10.0), (2, 13.0))]
         for st, (ps, ys, lo, hi) in series(rows, "mean_speed_mps").items():
             self.assertEqual((ps, ys, lo, hi), ([0.0], [11.5], [1.5], [1.5]), st)
+
+
+class ReferenceRoad(unittest.TestCase):
+    """The benchmark's reference (core/reference_road.py) is the road the issue describes: one
+    26.5 km edge of 4 lanes, and SUMO inserts its flow as given (in 60 s at 7650/h: 127.5
+    vehicles, none of which can leave a 26.5 km road yet)."""
+
+    def test_the_issues_road_and_its_flow(self):
+        import xml.etree.ElementTree as ET
+        from middleway_sumo.core import env, reference_road as R
+        env.setup()
+        with tempfile.TemporaryDirectory() as d:
+            got = R.run(env.sumo_binary("sumo"), env.sumo_binary("netconvert"), d, 60.0, 0.1)
+            edges = [e for e in ET.parse(os.path.join(d, "ref.net.xml")).getroot().iter("edge")
+                     if e.get("function") != "internal"]
+        self.assertEqual([e.get("id") for e in edges], ["road"])
+        lanes = edges[0].findall("lane")
+        self.assertEqual(len(lanes), 4)
+        for lane in lanes:
+            self.assertAlmostEqual(float(lane.get("length")), 26500.0, delta=1.0)
+        self.assertEqual(got["steps"], 600)
+        self.assertLessEqual(abs(got["peak_vehicles"] - 7650 * 60 / 3600.0), 1.0, got)
+        self.assertGreater(got["cpu_s"], 0.0)
