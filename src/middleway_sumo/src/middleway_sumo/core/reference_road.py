@@ -1,7 +1,7 @@
 """The issue's reference for SUMO's own speed: "SUMO alone (libsumo, 0.1 s steps) runs a 26.5 km
 4-lane road for an hour with up to ~2,400 vehicles at about 25x real time on this machine".
-The benchmark runs it in the same process's session as the corridor, so that the corridor's
-figures can be set beside a reference measured on the same machine under the same load.
+`benchmark --reference` runs it right after the corridor, so that the corridor's figures can
+be set beside a reference measured on the same machine under the same load.
 
 The road as the issue describes it: one straight edge, no ramps or junctions, SUMO's default
 vehicle type (Krauss), one flow inserted at the upstream end. The issue gives no inflow; ours

@@ -210,8 +210,9 @@ def progress(done, running, left, failed, shares=()):
 
 
 class ProgressBoard:
-    """Where the runs report how far they got (run_task's report): a plain object serially, a
-    Ray actor on a cluster, so that a run on another machine reports to the driver too."""
+    """On Ray, the actor that the runs report how far they got to (run_task's report) and the
+    driver reads, so that a run on another machine of a cluster reports too (serially, the
+    run writes the line itself)."""
 
     def __init__(self):
         self.shares = {}
