@@ -16,7 +16,7 @@ import xml.etree.ElementTree as ET
 LENGTH_M = 26500.0
 LANES = 4
 SPEED_LIMIT_MPS = 29.06            # 65 mph
-INFLOW_VEH_PER_H = 7650            # 9450/h held 2967 at most (2026-12-23): 9450 x 2400 / 2967
+INFLOW_VEH_PER_H = 7650            # 9450 x 2400 / 2967 (9450/h held 2967 at most); holds 2292 for the hour
 
 
 def write(out_dir, netconvert, duration_s):
