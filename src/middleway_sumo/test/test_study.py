@@ -385,6 +385,22 @@ class RunRefusesBadParameters(unittest.TestCase):
                 Run(**dict(ok, controller_params=params))
             self.assertIn(msg, str(cm.exception))
 
+    def test_run_config_refusals(self):
+        # simulation.run checks the RunConfig numbers the tools do not see (a caller from Python)
+        # before it writes a network or starts SUMO; SUMO reads any negative time-to-teleport as
+        # "never", so only -1 may mean that
+        import math
+        from middleway_sumo.core import simulation as S
+        with tempfile.TemporaryDirectory() as d:
+            work = os.path.join(d, "work")
+            for bad in (0.0, -300.0, math.nan, math.inf):
+                cfg = S.RunConfig(rds=RDS, gantries=paths.gantries_csv(), schedule=os.path.join(d, "none.csv"),
+                                  penetration=0.1, style="normal", seed=1, work_dir=work, time_to_teleport_s=bad)
+                with self.assertRaises(ValueError, msg=bad) as cm:
+                    S.run(cfg)
+                self.assertIn("time_to_teleport_s", str(cm.exception))
+            self.assertFalse(os.path.exists(work))
+
 
 class RadarSeed(unittest.TestCase):
     """A controlled vehicle's radar seed is CRC-32 of "<seed>/<id>" (README), computed in C++ by

@@ -8,6 +8,7 @@ import os
 import sys
 
 from middleway_sumo.core import corridor as C
+from middleway_sumo.core.simulation import valid_time_to_teleport
 
 
 class BadArgument(ValueError):
@@ -38,7 +39,7 @@ def rds(path, prog):
 
 def time_to_teleport(s):
     """SUMO's time-to-teleport: a finite number of seconds > 0, or -1 (never teleport)."""
-    if not (s == -1 or (math.isfinite(s) and s > 0)):
+    if not valid_time_to_teleport(s):
         raise BadArgument("--time-to-teleport %g: must be -1 (never) or finite and > 0 s" % s)
     return s
 

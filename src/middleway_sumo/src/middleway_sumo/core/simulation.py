@@ -49,6 +49,12 @@ SPEED_MODE_MERGE = 31          # all of SUMO's checks on
 # SUMO teleports a vehicle that has not moved for this long to a later edge of its route
 # (SUMO's default, kept: without it a jam at p = 1 can lock for good); -1: never
 TIME_TO_TELEPORT_S = 300.0
+
+
+def valid_time_to_teleport(s):
+    """SUMO reads any negative time-to-teleport as "never": only -1 means that here, so a typo
+    such as -300 for 300 is refused instead of switching teleports off."""
+    return s == -1 or (math.isfinite(s) and s > 0)
 CLOCK = time.process_time
 PROGRESS_EVERY = 600           # steps between two progress calls (one simulated minute)
 
@@ -171,6 +177,8 @@ def run(cfg: RunConfig, trace=None, progress=None, observer=None):
         raise ValueError("penetration %r outside [0, 1]" % cfg.penetration)
     if cfg.style not in STYLES:
         raise ValueError("unknown style %r (sport, normal, eco)" % cfg.style)
+    if not valid_time_to_teleport(cfg.time_to_teleport_s):
+        raise ValueError("time_to_teleport_s %r: must be -1 (never) or finite and > 0 s" % cfg.time_to_teleport_s)
     rds = C.load_rds(cfg.rds)
     gantries = C.load_westbound_gantries(cfg.gantries)
     sched = load_schedule(cfg.schedule)
