@@ -188,8 +188,11 @@ class ToolsRefuseBadArguments(unittest.TestCase):
     line naming the flag, before it simulates anything; the tools that write results refuse to
     replace a user's earlier ones. The file's span, 06:00:30-10:00 local, is from the file."""
     TOOLS = {"study": ["--penetration", "0.1"], "collisions": [], "station_fit": [], "benchmark": []}
-    CASES = [(["--start", "25:00"], "--start '25:00': expected HH:MM"),
-             (["--start", "7"], "--start '7': expected HH:MM"),
+    CASES = [(["--start", "25:00"], "--start '25:00': expected HH:MM or HH:MM:SS"),
+             (["--start", "7"], "--start '7': expected HH:MM or HH:MM:SS"),
+             (["--start", "07:00:60"], "--start '07:00:60': expected HH:MM or HH:MM:SS"),
+             (["--start", "07:00:00:00"], "--start '07:00:00:00': expected HH:MM or HH:MM:SS"),
+             (["--start", "06:00:29"], "--start 06:00:29 outside the file's time span (06:00:30-10:00:00 local)"),
              (["--start", "05:00"], "--start 05:00 outside the file's time span (06:00:30-10:00:00 local)"),
              (["--duration", "-5"], "--duration -5: must be finite and > 0 s"),
              (["--duration", "nan"], "--duration nan: must be finite and > 0 s"),
@@ -226,6 +229,17 @@ class ToolsRefuseBadArguments(unittest.TestCase):
                     self.assertTrue(lines[0].startswith(name + ": "), (name, lines))
                     self.assertIn(msg, r.stderr, (name, extra))
                 self.assertFalse(os.path.exists(os.path.join(d, "out")), name)   # refused before writing anything
+
+    def test_start_with_seconds(self):
+        # the file's first bin is 06:00:30 local: HH:MM:SS names it (the study's default window,
+        # which the other tools could not start at with HH:MM); 07:00:15 is 59 min 45 s later
+        from middleway_sumo.core import args
+        from middleway_sumo.core import corridor as C
+        rds = C.load_rds(RDS)
+        first, last = rds.times_unix[0], rds.times_unix[-1]
+        self.assertEqual(args.window(rds, "06:00:30"), (first, last - first))
+        self.assertEqual(args.window(rds, "07:00:15", 60.0), (first + 3585.0, 60.0))
+        self.assertEqual(args.window(rds, "07:00", 60.0), args.window(rds, "07:00:00", 60.0))
 
     def test_collisions_time_to_teleport(self):
         # SUMO reads any negative value as "never"; the tool accepts -1 only, so a typo such as

@@ -45,16 +45,20 @@ def time_to_teleport(s):
 
 
 def window(data, start=None, duration_s=None):
-    """(t0_unix, duration_s) of the window from local time `start` ("HH:MM"; None: the file's
-    first bin) lasting duration_s (None: to the file's last bin), inside the file's span."""
+    """(t0_unix, duration_s) of the window from local time `start` ("HH:MM" or "HH:MM:SS"; None:
+    the file's first bin, which the seconds can name, e.g. 06:00:30) lasting duration_s (None: to
+    the file's last bin), inside the file's span."""
     first, last = data.times_unix[0], data.times_unix[-1]
     t0 = first
     if start is not None:
         try:
-            hh, mm = (int(x) for x in start.split(":"))
-            day = datetime.datetime.utcfromtimestamp(first + C.CDT_OFFSET_S).replace(hour=hh, minute=mm, second=0)
+            parts = [int(x) for x in start.split(":")]
+            if len(parts) not in (2, 3):
+                raise ValueError(start)
+            hh, mm, ss = parts + [0] * (3 - len(parts))
+            day = datetime.datetime.utcfromtimestamp(first + C.CDT_OFFSET_S).replace(hour=hh, minute=mm, second=ss)
         except ValueError:
-            raise BadArgument("--start %r: expected HH:MM" % start)
+            raise BadArgument("--start %r: expected HH:MM or HH:MM:SS" % start)
         t0 = (day - datetime.datetime(1970, 1, 1)).total_seconds() - C.CDT_OFFSET_S
         if not (first <= t0 < last):
             raise BadArgument("--start %s outside the file's time span (%s)" % (start, _span_text(first, last)))
