@@ -103,6 +103,13 @@ class Study(unittest.TestCase):
                  (["--penetration", "0", "--controller-param", "speed_controller/cbf_t_min_s=0.1"], "cbf_t_min_s"),
                  (["--penetration", "0", "--controller-param", "cbf_t_min_s"], "expected NAME=NUMBER"),
                  (["--penetration", "0", "--controller-param", "speed_controller/kp=fast"], "expected NAME=NUMBER"),
+                 # the driver's lane changes: SUMO's lcAssertive within [0.1, 10], no other driver/ name
+                 (["--penetration", "0", "--controller-param", "driver/lc_assertive=0"],
+                  "--controller-param: driver/lc_assertive = 0 outside [0.1, 10]"),
+                 (["--penetration", "0", "--controller-param", "driver/lc_assertive=nan"],
+                  "--controller-param: driver/lc_assertive = nan outside [0.1, 10]"),
+                 (["--penetration", "0", "--controller-param", "driver/lc_cooperative=1"],
+                  "--controller-param: unknown parameter driver/lc_cooperative"),
                  # the table in self.serial holds the car's own laws: no runs of a variant added to it
                  (["--penetration", "0", "--controller-param", "speed_controller/cbf_t_min_s=1",
                    "--out", self.serial], "use another --out"),
@@ -144,6 +151,36 @@ class DesignVariant(unittest.TestCase):
         self.assertEqual(row["controller_params"], "speed_controller/cbf_t_min_s=1")
         self.assertEqual(own["controller_params"], "")
         self.assertLess(float(row["share_mode_cbf"]), float(own["share_mode_cbf"]), (row, own))
+
+
+class DriverVariant(unittest.TestCase):
+    def test_lane_change_assertiveness_reaches_the_controlled_vtype(self):
+        # driver/lc_assertive=3 is SUMO's vType attribute lcAssertive of the controlled vehicles
+        # (SUMO's name, from its documentation of LC2013), next to a pipeline parameter, which
+        # still reaches the C++ run (it refuses unknown names, so driver/ must not reach it);
+        # without the variant the controlled vType leaves lcAssertive to SUMO's default
+        import xml.etree.ElementTree as ET
+        from middleway_sumo.core import corridor as C
+        from middleway_sumo.core import simulation as S
+        rds = C.load_rds(RDS)
+        t0 = rds.times_unix[0] + 3570.0   # 07:00 local
+        got = {}
+        for name, params in (("variant", {"driver/lc_assertive": 3.0, "speed_controller/cbf_t_min_s": 1.0}),
+                             ("own", {})):
+            with tempfile.TemporaryDirectory() as work:
+                sched = os.path.join(work, "schedule.csv")
+                with open(sched, "w") as f:
+                    f.write("time_s,gantry_id,mph\n")
+                row = S.run(S.RunConfig(rds=RDS, gantries=paths.gantries_csv(), schedule=sched, penetration=1.0,
+                                        style="normal", seed=1, work_dir=work, start_unix=t0, duration_s=5.0,
+                                        mm_hi=61.0, mm_lo=59.0, controller_params=params))
+                self.assertGreater(row["controlled_vehicle_s"], 0.0)
+                types = {t.get("id"): t.attrib for t in ET.parse(os.path.join(work, "corridor.rou.xml")).iter("vType")}
+            got[name] = types
+        self.assertEqual(got["variant"]["middleway_d"].get("lcAssertive"), "3")
+        self.assertNotIn("lcAssertive", got["own"]["middleway_d"])
+        # the humans keep their own (the speed field's RMSE choice) either way
+        self.assertEqual(got["variant"]["human_d"]["lcAssertive"], got["own"]["human_d"]["lcAssertive"])
 
 
 class WholeCorridorStart(unittest.TestCase):

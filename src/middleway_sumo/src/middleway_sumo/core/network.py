@@ -41,7 +41,9 @@ def _attrs(**kw):
 class Network:
     """A window [mm_lo, mm_hi] of the corridor over [t0, t1) (unix s)."""
 
-    def __init__(self, rds, gantry_table, mm_hi, mm_lo, t0, t1, human=None, initial_state=True):
+    def __init__(self, rds, gantry_table, mm_hi, mm_lo, t0, t1, human=None, initial_state=True, controlled_vtype=None):
+        """controlled_vtype: further attributes of the controlled vehicles' vType (their driver's
+        lane changes, simulation.DRIVER_PARAMS); None: SUMO's defaults."""
         self.rds, self.mm_hi, self.mm_lo, self.t0, self.t1 = rds, mm_hi, mm_lo, t0, t1
         self.gantry_table = gantry_table
         self.stations = [mm for mm in rds.stations_mm if mm_lo <= mm <= mm_hi]
@@ -51,6 +53,7 @@ class Network:
         self.capacity_veh_s = C.discharge_flow_veh_s(rds, t0, t1, self.stations)
         self.human = human if human is not None else C.fit_human_driver(rds, self.capacity_veh_s)
         self.initial_state = initial_state
+        self.controlled_vtype = dict(controlled_vtype or {})
         self.ramps, self.station_flows = C.derive_ramps(rds, t0, t1, self.stations)
         self.x0 = C.mm_to_x(mm_hi)
 
@@ -152,7 +155,9 @@ class Network:
                                          speedFactor=h.speed_factor, probability="%.6f" % (1.0 - penetration),
                                          color="0.7,0.7,0.7"),
                 '  <vType id="middleway_d" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
-                'emergencyDecel="9.0" speedFactor="%g" probability="%.6f" color="0.6,0.2,0.8"/>' % (CONTROLLED_SPEED_FACTOR, penetration),
+                'emergencyDecel="9.0" speedFactor="%g" probability="%.6f" color="0.6,0.2,0.8"%s/>' % (
+                    CONTROLLED_SPEED_FACTOR, penetration,
+                    "".join(" %s=%s" % (k, quoteattr("%g" % v)) for k, v in sorted(self.controlled_vtype.items()))),
                 '</vTypeDistribution>']
 
     def _initial_vehicles(self):

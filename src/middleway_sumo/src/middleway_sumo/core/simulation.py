@@ -55,6 +55,39 @@ def valid_time_to_teleport(s):
     """SUMO reads any negative time-to-teleport as "never": only -1 means that here, so a typo
     such as -300 for 300 is refused instead of switching teleports off."""
     return s == -1 or (math.isfinite(s) and s > 0)
+# The controlled car's driver steers it (the ACC does not): SUMO's LC2013 makes its lane
+# changes, with SUMO's defaults. A design variant may set them, as "driver/<name>" items among
+# the controller params: name -> (the controlled vType's attribute, lowest, highest).
+# lcAssertive divides the gap LC2013 requires; its range here (ASSUMED) is a tenth to ten times
+# SUMO's default 1 (the humans' RMSE choice is 3, network.Network).
+DRIVER_PARAMS = {"driver/lc_assertive": ("lcAssertive", 0.1, 10.0)}
+
+
+def split_variant(params):
+    """A design variant -> (the pipeline's params for the C++ run, the driver's vType attributes)."""
+    pipeline, vtype = {}, {}
+    for name, value in (params or {}).items():
+        if name in DRIVER_PARAMS:
+            vtype[DRIVER_PARAMS[name][0]] = value
+        else:
+            pipeline[name] = value
+    return pipeline, vtype
+
+
+def variant_error(params):
+    """"" when a run accepts this design variant, else why not: driver/ items by DRIVER_PARAMS'
+    ranges, the rest by the C++ pipeline's own check (its parameters and ranges, as on the car)."""
+    from middleway_sumo.sumo_fleet import check_controller_params
+    for name, value in sorted((params or {}).items()):
+        if name.startswith("driver/"):
+            if name not in DRIVER_PARAMS:
+                return "unknown parameter %s (driver: %s)" % (name, ", ".join(sorted(DRIVER_PARAMS)))
+            _, lo, hi = DRIVER_PARAMS[name]
+            if not (lo <= value <= hi):   # also false for NaN
+                return "%s = %g outside [%g, %g]" % (name, value, lo, hi)
+    return check_controller_params(split_variant(params)[0])
+
+
 CLOCK = time.process_time
 PROGRESS_EVERY = 600           # steps between two progress calls (one simulated minute)
 
@@ -74,7 +107,8 @@ class RunConfig:
     mm_lo: float = C.MM_END
     record_stations: bool = False
     # a design variant of the car's laws: {"<nodelet>/<parameter>": value} as in the controller's
-    # config/middleway.yaml (e.g. "speed_controller/cbf_t_min_s"); empty: the car's own numbers
+    # config/middleway.yaml (e.g. "speed_controller/cbf_t_min_s"), or of its driver's lane changes
+    # ("driver/lc_assertive", DRIVER_PARAMS); empty: the car's own numbers and SUMO's defaults
     controller_params: dict = dataclasses.field(default_factory=dict)
     time_to_teleport_s: float = TIME_TO_TELEPORT_S
 
@@ -179,12 +213,17 @@ def run(cfg: RunConfig, trace=None, progress=None, observer=None):
         raise ValueError("unknown style %r (sport, normal, eco)" % cfg.style)
     if not valid_time_to_teleport(cfg.time_to_teleport_s):
         raise ValueError("time_to_teleport_s %r: must be -1 (never) or finite and > 0 s" % cfg.time_to_teleport_s)
+    why = variant_error(cfg.controller_params)
+    if why:
+        raise ValueError("controller_params: " + why)
+    pipeline_params, driver_vtype = split_variant(cfg.controller_params)
     rds = C.load_rds(cfg.rds)
     gantries = C.load_westbound_gantries(cfg.gantries)
     sched = load_schedule(cfg.schedule)
     t0 = cfg.start_unix if cfg.start_unix is not None else rds.times_unix[0]
     dur = cfg.duration_s if cfg.duration_s is not None else rds.times_unix[-1] - t0
-    net = Network(rds, gantries, cfg.mm_hi, cfg.mm_lo, t0, t0 + dur).write(cfg.work_dir, cfg.penetration)
+    net = Network(rds, gantries, cfg.mm_hi, cfg.mm_lo, t0, t0 + dur, controlled_vtype=driver_vtype).write(
+        cfg.work_dir, cfg.penetration)
     g_x = sorted((net.x(mm), g) for g, mm in net.gantries())
     g_xs = np.array([gx for gx, _ in g_x])
     limits = PostedLimits(sched, [g for _, g in g_x])
@@ -202,7 +241,7 @@ def run(cfg: RunConfig, trace=None, progress=None, observer=None):
     cost_py = {"metrics_s": 0.0, "setup_s": 0.0}
     step = 0
     sim = open_run(sumo_args, "%s_%d" % (net.main_edges[0], C.LANES - 1), STYLES[cfg.style], cfg.seed, net=net,
-                   controller_params=cfg.controller_params)
+                   controller_params=pipeline_params)
     try:
         sim.set_gantries(list(g_xs))
         cost_py["setup_s"] = CLOCK() - c_start   # network, SUMO's start
