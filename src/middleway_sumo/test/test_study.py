@@ -183,6 +183,44 @@ class DriverVariant(unittest.TestCase):
         self.assertEqual(got["variant"]["human_d"]["lcAssertive"], got["own"]["human_d"]["lcAssertive"])
 
 
+class CollisionClasses(unittest.TestCase):
+    """core/collision_class.py on rows as the collisions tool writes them (CSV text), each a
+    collision the README classified by hand (section "Collisions: who and why")."""
+    BASE = {"t_s": "424.6", "collider_type": "middleway_d", "victim_type": "human_d", "type": "collision",
+            "lane": "m0_2", "pos_m": "226.1", "victim_speed_mps": "0.85", "lane_length_m": "296.6",
+            "collider_initial": "False", "victim_initial": "False", "collider_lane_changes_5s": "0",
+            "victim_lane_changes_5s": "1", "collider_teleport_ended_s_ago": "", "victim_teleport_ended_s_ago": ""}
+
+    def test_the_hand_classified_ones(self):
+        from middleway_sumo.core.collision_class import classify, count
+        cases = [
+            # the multi-seed sweep's (p = 0.1 Normal seed 1, t = 424.6 s): the human changed lane 1.6 s before
+            ({}, ("cut_in", "controlled->human")),
+            # p = 1 Sport: the collider came out of a teleport 0.1 s before, onto a vehicle at the lane's start
+            ({"victim_type": "middleway_d", "collider_teleport_ended_s_ago": "0.1", "pos_m": "4.6",
+              "victim_lane_changes_5s": "0", "collider_lane_changes_5s": "1"}, ("teleport", "controlled->controlled")),
+            # p = 1 Normal before the merge fix: the victim stopped dead at the acceleration lane's end
+            ({"victim_type": "middleway_d", "lane": "m1_0", "pos_m": "272.0", "lane_length_m": "275.4",
+              "victim_speed_mps": "0.0", "victim_lane_changes_5s": "0"}, ("lane_end", "controlled->controlled")),
+            # the off-ramp diverges before the lead from the radar: SUMO's type junction
+            ({"type": "junction", "lane": ":off63.315_0_0", "victim_lane_changes_5s": "0"},
+             ("sumo_junction", "controlled->human")),
+            # the start-state one: two initial vehicles, t = 2.7 s
+            ({"t_s": "2.7", "collider_initial": "True", "victim_initial": "True", "victim_speed_mps": "0.0",
+              "pos_m": "186.0", "lane_length_m": "188.5", "victim_lane_changes_5s": "0"},
+             ("start_state", "controlled->human")),
+            # no lane change of either, the victim moving mid-lane: the collider ran into its own lead
+            ({"victim_lane_changes_5s": "0", "victim_speed_mps": "5.0"}, ("rear_end", "controlled->human")),
+            ({"collider_type": "human_d", "victim_type": "middleway_d", "victim_lane_changes_5s": "0",
+              "collider_lane_changes_5s": "1"}, ("collider_lane_change", "human->controlled")),
+        ]
+        for change, want in cases:
+            self.assertEqual(classify(dict(self.BASE, **change)), want, change)
+        n, text = count([dict(self.BASE), dict(self.BASE), dict(self.BASE, type="junction")])
+        self.assertEqual(n, {("cut_in", "controlled->human"): 2, ("sumo_junction", "controlled->human"): 1})
+        self.assertEqual(text, "cut_in controlled->human 2, sumo_junction controlled->human 1")
+
+
 class WholeCorridorStart(unittest.TestCase):
     def test_the_whole_corridor_starts_from_a_free_flowing_morning(self):
         # 06:30 of 2024-07-08: stations upstream measure more than the slowest drivers' desired
