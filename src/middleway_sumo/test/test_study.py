@@ -327,6 +327,24 @@ class ToolsRefuseBadArguments(unittest.TestCase):
                                                    "and > 0 s" % v)
             self.assertFalse(os.path.exists(os.path.join(d, "out")))
 
+    def test_collisions_takes_the_study_variant(self):
+        # collisions reruns a study run, so it takes the study's design variants: refused as the
+        # study refuses them, and applied (t_min 1 s: a larger safe set, so at p = 1 the barrier
+        # decides less of the time than with the car's 2 s, as in DesignVariant)
+        import re
+        with tempfile.TemporaryDirectory() as d:
+            r = self.tool("collisions", "--rds", RDS, "--out", os.path.join(d, "bad"),
+                          "--controller-param", "driver/lc_assertive=0")
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertEqual(r.stderr.strip(), "collisions: --controller-param: driver/lc_assertive = 0 outside [0.1, 10]")
+            cbf = {}
+            for name, extra in (("own", []), ("t_min_1", ["--controller-param", "speed_controller/cbf_t_min_s=1"])):
+                r = self.tool("collisions", "--rds", RDS, "--out", os.path.join(d, name), "--penetration", "1",
+                              "--start", "07:00", "--duration", "20", "--mm-hi", "61", "--mm-lo", "59", *extra)
+                self.assertEqual(r.returncode, 0, r.stderr[-2000:])
+                cbf[name] = float(re.search(r"share_mode_cbf ([0-9.]+)", r.stdout).group(1))
+        self.assertLess(cbf["t_min_1"], cbf["own"], cbf)
+
     def test_station_fit_needs_more_than_the_warmup(self):
         # its RMSE leaves out the first 10 bins of 30 s: a shorter window would compare nothing
         with tempfile.TemporaryDirectory() as d:
