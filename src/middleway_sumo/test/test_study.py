@@ -202,6 +202,12 @@ class CollisionClasses(unittest.TestCase):
             # p = 1 Normal before the merge fix: the victim stopped dead at the acceleration lane's end
             ({"victim_type": "middleway_d", "lane": "m1_0", "pos_m": "272.0", "lane_length_m": "275.4",
               "victim_speed_mps": "0.0", "victim_lane_changes_5s": "0"}, ("lane_end", "controlled->controlled")),
+            # p = 1 with the drivers' lcAssertive 3 (t = 1725.6 s): the collider merged from the
+            # acceleration lane 1.7 s before onto a vehicle standing near the end of an edge
+            # whose lane goes on: the merge, not the lane's end
+            ({"victim_type": "middleway_d", "lane": "m52_1", "pos_m": "217.0", "lane_length_m": "222.3",
+              "victim_speed_mps": "0.0", "victim_lane_changes_5s": "0", "collider_lane_changes_5s": "1"},
+             ("collider_lane_change", "controlled->controlled")),
             # the off-ramp diverges before the lead from the radar: SUMO's type junction
             ({"type": "junction", "lane": ":off63.315_0_0", "victim_lane_changes_5s": "0"},
              ("sumo_junction", "controlled->human")),

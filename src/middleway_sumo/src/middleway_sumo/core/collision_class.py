@@ -9,8 +9,10 @@ that holds gives the class:
   (the initial state placed them so);
 - sumo_<type>: any of SUMO's collision types other than a rear-end ("collision"), e.g.
   sumo_junction (two vehicles on a junction's internal lanes);
-- lane_end: the victim stood (below STANDING_MPS) within LANE_END_M of its lane's end (SUMO
-  stops a vehicle dead where its lane does not continue on its route);
+- lane_end: the victim stood (below STANDING_MPS) within LANE_END_M of its lane's end and the
+  collider had kept its lane (SUMO stops a vehicle dead where its lane does not continue on
+  its route; a collider that has just changed lanes onto a standing vehicle is the next
+  class but one, whatever the lane does further on);
 - cut_in: the victim changed lanes in the 5 s before and the collider did not (the victim
   came into the collider's lane in front of it);
 - collider_lane_change: the collider changed lanes in the 5 s before;
@@ -50,10 +52,10 @@ def classify(row):
         return "start_state", pair
     if row["type"] != "collision":
         return "sumo_" + row["type"], pair
-    if (_num(row["victim_speed_mps"]) < STANDING_MPS
+    victim_lc, collider_lc = _num(row["victim_lane_changes_5s"], 0), _num(row["collider_lane_changes_5s"], 0)
+    if (collider_lc == 0 and _num(row["victim_speed_mps"]) < STANDING_MPS
             and _num(row["lane_length_m"]) - _num(row["pos_m"]) <= LANE_END_M):
         return "lane_end", pair
-    victim_lc, collider_lc = _num(row["victim_lane_changes_5s"], 0), _num(row["collider_lane_changes_5s"], 0)
     if victim_lc > 0 and collider_lc == 0:
         return "cut_in", pair
     if collider_lc > 0:
