@@ -108,6 +108,8 @@ class Study(unittest.TestCase):
                   "--controller-param: driver/lc_assertive = 0 outside [0.1, 10]"),
                  (["--penetration", "0", "--controller-param", "driver/lc_assertive=nan"],
                   "--controller-param: driver/lc_assertive = nan outside [0.1, 10]"),
+                 (["--penetration", "0", "--controller-param", "driver/lc_assertive=inf"],
+                  "--controller-param: driver/lc_assertive = inf outside [0.1, 10]"),
                  (["--penetration", "0", "--controller-param", "driver/lc_cooperative=1"],
                   "--controller-param: unknown parameter driver/lc_cooperative"),
                  # the table in self.serial holds the car's own laws: no runs of a variant added to it
