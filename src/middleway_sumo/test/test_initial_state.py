@@ -12,10 +12,14 @@ Expectations from outside the code under test:
   "Collisions"), and a vehicle placed near the end of the edge before its off-ramp, in a lane
   that does not lead onto it, stopped dead at the lane's end and was hit at t = 2.7 s.
 - a vehicle that starts on the edge before its off-ramp starts in a lane leading onto it
-  (the network file's connections)."""
+  (the network file's connections);
+- the main-line inflow gets onto the road as the top station measured it: in the file's
+  first 5 min (free flow at MM 70.09) SUMO inserts nearly as many vehicles at the top as the
+  station counted, without long waits, and at about the speed the station measured."""
 import datetime
 import math
 import os
+import subprocess
 import tempfile
 import unittest
 import xml.etree.ElementTree as ET
@@ -25,7 +29,7 @@ from middleway_sumo.core import env
 env.setup()
 from middleway_sumo.core import corridor as C  # noqa: E402
 from middleway_sumo.core import network as N  # noqa: E402
-from middleway_sumo.core.simulation import RunConfig, run  # noqa: E402
+from middleway_sumo.core.simulation import RunConfig, run, sumo_command  # noqa: E402
 from middleway_sumo.ros import paths  # noqa: E402
 
 MM_HI, MM_LO = 70.1, 53.3
@@ -130,6 +134,31 @@ class InitialState(unittest.TestCase):
                                 style="normal", seed=1, work_dir=work, start_unix=self.t0, duration_s=10.0,
                                 mm_hi=MM_HI, mm_lo=MM_LO))
         self.assertEqual(row["collisions"], 0, row)
+
+
+class MainLineInflow(unittest.TestCase):
+    def test_inserted_as_the_top_station_counted(self):
+        rds = C.load_rds(paths.rds_csv("2024-07-08"))
+        t0, window_s = rds.times_unix[0], 600.0   # 06:00:30, the first two demand intervals
+        top = max(rds.stations_mm)
+        counted = sum(rds.volume_veh[(top, t)] for t in rds.times_unix if t0 <= t < t0 + window_s)
+        speeds = [rds.speed_mph[(top, t)] for t in rds.times_unix if t0 <= t < t0 + window_s]
+        measured_mps = sum(speeds) / len(speeds) * C.MPS_PER_MPH
+        self.assertGreater(measured_mps, C.CONGESTED_MPH * C.MPS_PER_MPH)   # free flow: no congested inflow rule
+        with tempfile.TemporaryDirectory() as d:
+            net = N.Network(rds, [], MM_HI, MM_LO, t0, t0 + 2 * window_s).write(d, 0.0)
+            trips = os.path.join(d, "trips.xml")
+            subprocess.run(sumo_command(net, 1, window_s, -1) + ["--tripinfo-output", trips,
+                                                                 "--tripinfo-output.write-unfinished", "true"],
+                           check=True, capture_output=True)
+            main = [t for t in ET.parse(trips).getroot().iter("tripinfo") if t.get("id").startswith("f_m0_")]
+        delays = [float(t.get("departDelay")) for t in main]
+        depart_mps = sum(float(t.get("departSpeed")) for t in main) / len(main)
+        print("main line: %d inserted of %d counted, mean delay %.1f s, mean depart speed %.2f m/s (measured %.2f)"
+              % (len(main), counted, sum(delays) / len(delays), depart_mps, measured_mps))
+        self.assertGreaterEqual(len(main), 0.85 * counted)
+        self.assertLess(sum(delays) / len(delays), 20.0)
+        self.assertGreater(depart_mps, 0.9 * measured_mps)
 
 
 if __name__ == "__main__":

@@ -249,14 +249,22 @@ class Network:
             for i, qi in enumerate(q):
                 b = i * C.DEMAND_INTERVAL_S
                 e = min((i + 1) * C.DEMAND_INTERVAL_S, self.t1 - self.t0)
-                speed = "%.2f" % top_speed[i] if (oid == "m0" and top_speed[i] is not None) else "max"
+                # The main line: at the top station's measured speed when it is congested, else
+                # at each vehicle's desired speed, on a random lane. Not "max" (as fast as is
+                # safe): with vehicles waiting, each went in at the first safe moment, slowly and
+                # right behind the last, and the top station read 16 mph against the real 72
+                # (README, "Insertion"). The ramps' vehicles start on their own ramp: "max".
+                lane, speed = "best", "max"
+                if oid == "m0":
+                    lane = "random"
+                    speed = "%.2f" % top_speed[i] if top_speed[i] is not None else "desired"
                 for did, share in dests:
                     vph = qi * share
                     if vph < 1.0 or e <= b:
                         continue
                     flows.append((b, '<flow %s/>' % _attrs(id="f_%s_%s_%d" % (oid, did, i), type="mix", begin=b, end=e,
                                                            **{"from": oid}, to=did, vehsPerHour="%.1f" % vph,
-                                                           departLane="best", departSpeed=speed)))
+                                                           departLane=lane, departSpeed=speed)))
         flows.sort(key=lambda f: f[0])
         init = self._initial_vehicles() if self.initial_state else []
         path = os.path.join(out_dir, "corridor.rou.xml")

@@ -20,6 +20,11 @@ from .network import Network
 from .radar import lead_max_range_m
 
 STEP_S = 0.1
+# SUMO tries every waiting vehicle of an edge each step, not only the first: by default a
+# vehicle that must wait for a gap held back every vehicle behind it on the main line's first
+# edge (head-of-line blocking), and the main-line inflow fell far short of the data (README,
+# "Insertion").
+SUMO_INSERTION_ARGS = ["--eager-insert", "true"]
 RADAR_PERIOD_S = 0.05          # the TSS2 radar's 20 Hz: two cycles per 0.1 s step
 SAMPLE_PERIOD_S = 1.0          # metrics sampling
 STYLES = {"normal": 0, "sport": 1, "eco": 2}   # VehicleState.drive_mode values
@@ -198,6 +203,15 @@ def open_run(sumo_args, leftmost_lane, drive_mode, seed, visible_roads="m:", sam
                controller_params=dict(controller_params or {}), **roads)
 
 
+def sumo_command(net, seed, duration_s, time_to_teleport_s):
+    """The SUMO command line of a run on the written network net (a corridor Network)."""
+    return [sumo_binary("sumo"), "-n", net.net_file, "-r", net.routes_file, "-a", net.add_file,
+            "--step-length", str(STEP_S), "--seed", str(seed), "--begin", "0", "--end", str(duration_s),
+            "--collision.action", "remove", "--collision.check-junctions", "true",
+            "--collision.mingap-factor", "0", "--no-step-log", "true", "--no-warnings", "true",
+            "--time-to-teleport", "%g" % time_to_teleport_s, "--default.speeddev", "0"] + SUMO_INSERTION_ARGS
+
+
 def run(cfg: RunConfig, trace=None, progress=None, observer=None):
     """progress(t_sim_s, cost, vehicles): called once per simulated minute (the benchmark's
     running figures; cost: the C++ run's CPU time per part); trace(vid, t_sim_s, x, v, state)
@@ -227,11 +241,7 @@ def run(cfg: RunConfig, trace=None, progress=None, observer=None):
     g_x = sorted((net.x(mm), g) for g, mm in net.gantries())
     g_xs = np.array([gx for gx, _ in g_x])
     limits = PostedLimits(sched, [g for _, g in g_x])
-    sumo_args = [sumo_binary("sumo"), "-n", net.net_file, "-r", net.routes_file, "-a", net.add_file,
-                 "--step-length", str(STEP_S), "--seed", str(cfg.seed), "--begin", "0", "--end", str(dur),
-                 "--collision.action", "remove", "--collision.check-junctions", "true",
-                 "--collision.mingap-factor", "0", "--no-step-log", "true", "--no-warnings", "true",
-                 "--time-to-teleport", "%g" % cfg.time_to_teleport_s, "--default.speeddev", "0"]
+    sumo_args = sumo_command(net, cfg.seed, dur, cfg.time_to_teleport_s)
     m = Metrics()
     x_end = net.x(cfg.mm_lo)
     seg_m = 1000.0
