@@ -19,12 +19,12 @@ that holds gives the class:
 - rear_end: the rest, the collider ran into a vehicle it had followed in its lane. For a
   controlled collider this is the class that would be the barrier's.
 The pair's kinds (controlled or human) come with each class."""
+from .network import CONTROLLED_VTYPE_ID
 
 TELEPORT_RECENT_S = 1.0
 START_S = 10.0
 STANDING_MPS = 0.5
 LANE_END_M = 10.0
-CONTROLLED_TYPE_PREFIX = "middleway"   # the controlled vType's id (network.Network._vtypes)
 
 
 def _num(v, default=None):
@@ -39,7 +39,7 @@ def _true(v):
 
 
 def kind(vtype):
-    return "controlled" if str(vtype).startswith(CONTROLLED_TYPE_PREFIX) else "human"
+    return "controlled" if str(vtype) == CONTROLLED_VTYPE_ID else "human"
 
 
 def classify(row):

@@ -14,6 +14,8 @@ RAMP_LENGTH_M = 300.0
 ACCEL_LANE_M = 500.0   # chosen by the speed field's RMSE among 250 and 500 m (README)
 LANE_SPEED_MPS = 70 * C.MPS_PER_MPH   # the corridor's unrestricted limit (70 mph)
 RAMP_SPEED_MPS = 20.0
+# the controlled vehicles' vType id: the C++ run and the collision classes tell them by it
+CONTROLLED_VTYPE_ID = "middleway_d"
 CONTROLLED_SPEED_FACTOR = 1.0         # SUMO's own speed limit for the controlled vType; their laws set v
 MIN_INITIAL_SPACING_M = 10.0   # no initial vehicle closer than this to the one ahead (4.8 m long)
 # A human driver decides (accelerates, changes lanes) every HUMAN_ACTION_STEP_S, a reaction
@@ -154,9 +156,9 @@ class Network:
                                          lcAssertive=h.lc_assertive, actionStepLength=HUMAN_ACTION_STEP_S,
                                          speedFactor=h.speed_factor, probability="%.6f" % (1.0 - penetration),
                                          color="0.7,0.7,0.7"),
-                '  <vType id="middleway_d" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
+                '  <vType id="%s" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
                 'emergencyDecel="9.0" speedFactor="%g" probability="%.6f" color="0.6,0.2,0.8"%s/>' % (
-                    CONTROLLED_SPEED_FACTOR, penetration,
+                    CONTROLLED_VTYPE_ID, CONTROLLED_SPEED_FACTOR, penetration,
                     "".join(" %s=%s" % (k, quoteattr("%g" % v)) for k, v in sorted(self.controlled_vtype.items()))),
                 '</vTypeDistribution>']
 

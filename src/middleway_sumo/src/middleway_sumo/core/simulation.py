@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from . import corridor as C
 from .env import setup, sumo_binary
-from .network import Network
+from .network import CONTROLLED_VTYPE_ID, Network
 from .radar import lead_max_range_m
 
 STEP_S = 0.1
@@ -200,7 +200,7 @@ def open_run(sumo_args, leftmost_lane, drive_mode, seed, visible_roads="m:", sam
                headway_min_speed_mps=HEADWAY_MIN_SPEED_MPS, visible_roads=visible_roads,
                sampled_roads=sampled_roads, lead_range_m=lead_max_range_m(), follower_range_m=FOLLOWER_RANGE_M,
                speed_mode_barrier=SPEED_MODE_BARRIER, speed_mode_merge=SPEED_MODE_MERGE, run_seed=seed,
-               controller_params=dict(controller_params or {}), **roads)
+               controlled_type_prefix=CONTROLLED_VTYPE_ID, controller_params=dict(controller_params or {}), **roads)
 
 
 def sumo_command(net, seed, duration_s, time_to_teleport_s):

@@ -14,6 +14,7 @@ import subprocess
 
 from . import corridor as C
 from .env import setup, sumo_binary
+from .network import CONTROLLED_VTYPE_ID
 from .simulation import STEP_S, STYLES, open_run
 
 ROAD_M = 12000.0
@@ -38,10 +39,10 @@ def _net(work, variant, duration_s):
     rou = os.path.join(work, "s.rou.xml")
     with open(rou, "w") as f:
         f.write('<routes><vType id="fast" maxSpeed="%.2f" speedFactor="1" carFollowModel="IDM" length="4.8"/>\n'
-                '<vType id="middleway" length="4.6" minGap="2.5" accel="2.0" decel="3.5" emergencyDecel="9" '
+                '<vType id="%s" length="4.6" minGap="2.5" accel="2.0" decel="3.5" emergencyDecel="9" '
                 'speedFactor="1"/>\n<vType id="side" maxSpeed="%.2f" speedFactor="1" carFollowModel="IDM" '
                 'length="4.8" lcStrategic="-1" lcSpeedGain="0" lcKeepRight="0" lcCooperative="0"/>\n'
-                '<route id="r" edges="road"/>\n' % (FAST_MPS, FAST_MPS))
+                '<route id="r" edges="road"/>\n' % (FAST_MPS, CONTROLLED_VTYPE_ID, FAST_MPS))
         if variant == "alongside":
             for lane in (1, 2, 3):
                 f.write('<flow id="side%d" type="side" route="r" begin="0" end="%.0f" vehsPerHour="%.0f" '
@@ -72,7 +73,7 @@ def run_string(style, n, duration_s, work, seed=1, variant="ahead"):
         index = {}
         for i in range(n):
             vid = "s%d" % i
-            sim.add_vehicle(vid, "r", "middleway", "0", "%.6f" % (x_front - i * gap0), "%.6f" % V0_MPS)
+            sim.add_vehicle(vid, "r", CONTROLLED_VTYPE_ID, "0", "%.6f" % (x_front - i * gap0), "%.6f" % V0_MPS)
             index[vid] = i
         for k in range(HUMANS):
             sim.add_vehicle("h%d" % k, "r", "fast", str(k % 4), "%.6f" % (x_front + 40.0 + 25.0 * k), "%.6f" % FAST_MPS)
