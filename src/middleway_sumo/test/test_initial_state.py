@@ -15,7 +15,9 @@ Expectations from outside the code under test:
   (the network file's connections);
 - the main-line inflow gets onto the road as the top station measured it: in the file's
   first 5 min (free flow at MM 70.09) SUMO inserts nearly as many vehicles at the top as the
-  station counted, without long waits, and at about the speed the station measured."""
+  station counted, without long waits, and at about the speed the station measured; the
+  drivers from the on-ramps and from the main line have the lane-change parameters of the
+  README's model section, and SUMO draws the controlled vehicles' share p of both."""
 import datetime
 import math
 import os
@@ -33,6 +35,7 @@ from middleway_sumo.core.simulation import RunConfig, run, sumo_command  # noqa:
 from middleway_sumo.ros import paths  # noqa: E402
 
 MM_HI, MM_LO = 70.1, 53.3
+PENETRATION = 0.1
 BRAKE_MPS2 = 3.5   # the controlled vType's decel (network._vtypes), the weakest brake on the road
 
 
@@ -137,7 +140,7 @@ class InitialState(unittest.TestCase):
 
 
 class MainLineInflow(unittest.TestCase):
-    def test_inserted_as_the_top_station_counted(self):
+    def test_inserted_as_the_top_station_counted_with_its_drivers(self):
         rds = C.load_rds(paths.rds_csv("2024-07-08"))
         t0, window_s = rds.times_unix[0], 600.0   # 06:00:30, the first two demand intervals
         top = max(rds.stations_mm)
@@ -146,12 +149,27 @@ class MainLineInflow(unittest.TestCase):
         measured_mps = sum(speeds) / len(speeds) * C.MPS_PER_MPH
         self.assertGreater(measured_mps, C.CONGESTED_MPH * C.MPS_PER_MPH)   # free flow: no congested inflow rule
         with tempfile.TemporaryDirectory() as d:
-            net = N.Network(rds, [], MM_HI, MM_LO, t0, t0 + 2 * window_s).write(d, 0.0)
+            net = N.Network(rds, [], MM_HI, MM_LO, t0, t0 + 2 * window_s).write(d, PENETRATION)
             trips = os.path.join(d, "trips.xml")
             subprocess.run(sumo_command(net, 1, window_s, -1) + ["--tripinfo-output", trips,
                                                                  "--tripinfo-output.write-unfinished", "true"],
                            check=True, capture_output=True)
-            main = [t for t in ET.parse(trips).getroot().iter("tripinfo") if t.get("id").startswith("f_m0_")]
+            vtypes = {t.get("id"): t.attrib for t in ET.parse(net.routes_file).getroot().iter("vType")}
+            inserted = [t for t in ET.parse(trips).getroot().iter("tripinfo") if t.get("id").startswith("f_")]
+        main = [t for t in inserted if t.get("id").startswith("f_m0_")]
+        ramps = [t for t in inserted if not t.get("id").startswith("f_m0_")]
+        # the drivers of the README's model section: from an on-ramp lcAssertive 3, from the
+        # main line SUMO's default 1, lcSpeedGain 0.2 for both
+        for group, human_lc_assertive in ((main, 1.0), (ramps, 3.0)):
+            humans = [t for t in group if t.get("vType") != N.CONTROLLED_VTYPE_ID]
+            self.assertGreater(len(humans), 250)
+            self.assertEqual({float(vtypes[t.get("vType")]["lcAssertive"]) for t in humans}, {human_lc_assertive})
+            self.assertEqual({float(vtypes[t.get("vType")]["lcSpeedGain"]) for t in humans}, {0.2})
+        # the controlled share p of the main line's vehicles (all of them get in there; on the
+        # ramps the controlled vehicles, with SUMO's smaller gaps, get in before waiting humans):
+        # binomial, p = 0.1 over > 600 draws has a standard deviation below 0.013
+        share = sum(t.get("vType") == N.CONTROLLED_VTYPE_ID for t in main) / len(main)
+        self.assertLess(abs(share - PENETRATION), 0.04, (len(main), share))
         delays = [float(t.get("departDelay")) for t in main]
         depart_mps = sum(float(t.get("departSpeed")) for t in main) / len(main)
         print("main line: %d inserted of %d counted, mean delay %.1f s, mean depart speed %.2f m/s (measured %.2f)"

@@ -211,8 +211,8 @@ def boundary_speeds(rds, mm, t0, t1):
 @dataclass
 class HumanDriver:
     """SUMO IDM parameters of the human drivers. tau_s, min_gap_m and delta are fitted to the
-    RDS file (fit_human_driver); accel_mps2 and lc_assertive were chosen by the speed field's
-    RMSE (README, "The speed field at p = 0"); the rest are SUMO's or common values."""
+    RDS file (fit_human_driver); accel_mps2 and the lane-change parameters were chosen by the
+    speed field's RMSE (README, "The speed field at p = 0"); the rest are SUMO's or common values."""
     tau_s: float = 1.2                 # desired time gap T (fitted)
     min_gap_m: float = 2.5             # standstill gap s0 (fitted)
     length_m: float = 4.8
@@ -223,7 +223,12 @@ class HumanDriver:
     speed_factor_dev: float = 0.1
     speed_factor_min: float = 0.75     # the draw's cut-offs
     speed_factor_max: float = 1.25
-    lc_assertive: float = 3.0          # SUMO's lcAssertive (default 1): chosen by RMSE among 1 and 3
+    # SUMO's lcAssertive (default 1) of the drivers on the main line and of those entering from
+    # an on-ramp, and lcSpeedGain (default 1): chosen by the whole corridor's RMSE (README,
+    # "The whole corridor")
+    lc_assertive: float = 1.0
+    ramp_lc_assertive: float = 3.0
+    lc_speed_gain: float = 0.2
 
     @property
     def speed_factor(self):

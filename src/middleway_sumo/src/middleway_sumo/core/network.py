@@ -14,8 +14,11 @@ RAMP_LENGTH_M = 300.0
 ACCEL_LANE_M = 500.0   # chosen by the speed field's RMSE among 250 and 500 m (README)
 LANE_SPEED_MPS = 70 * C.MPS_PER_MPH   # the corridor's unrestricted limit (70 mph)
 RAMP_SPEED_MPS = 20.0
-# the controlled vehicles' vType id: the C++ run and the collision classes tell them by it
+# vType ids: the controlled vehicles' (the C++ run and the collision classes tell them by it)
+# and the human drivers' of the main line and of the on-ramps
 CONTROLLED_VTYPE_ID = "middleway_d"
+HUMAN_VTYPE_ID = "human_d"
+HUMAN_RAMP_VTYPE_ID = "human_ramp_d"
 CONTROLLED_SPEED_FACTOR = 1.0         # SUMO's own speed limit for the controlled vType; their laws set v
 MIN_INITIAL_SPACING_M = 10.0   # no initial vehicle closer than this to the one ahead (4.8 m long)
 # A human driver decides (accelerates, changes lanes) every HUMAN_ACTION_STEP_S, a reaction
@@ -148,19 +151,29 @@ class Network:
         return dests
 
     def _vtypes(self, penetration):
+        """Two human drivers, the same but for lcAssertive (HumanDriver): those entering from
+        an on-ramp ("mix_ramp") and those on the main line ("mix"); and the controlled vehicles,
+        the share penetration of either."""
         h = self.human
-        return ['<vTypeDistribution id="mix">',
-                '  <vType %s/>' % _attrs(id="human_d", vClass="passenger", carFollowModel="IDM", accel=h.accel_mps2,
-                                         decel=h.decel_mps2, emergencyDecel="9.0", tau="%.3f" % h.tau_s,
-                                         minGap="%.2f" % h.min_gap_m, length=h.length_m, delta="%.3f" % h.delta,
-                                         lcAssertive=h.lc_assertive, actionStepLength=HUMAN_ACTION_STEP_S,
-                                         speedFactor=h.speed_factor, probability="%.6f" % (1.0 - penetration),
-                                         color="0.7,0.7,0.7"),
-                '  <vType id="%s" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
-                'emergencyDecel="9.0" speedFactor="%g" probability="%.6f" color="0.6,0.2,0.8"%s/>' % (
-                    CONTROLLED_VTYPE_ID, CONTROLLED_SPEED_FACTOR, penetration,
+
+        def human(vid, lc_assertive):
+            return '<vType %s/>' % _attrs(id=vid, vClass="passenger", carFollowModel="IDM", accel=h.accel_mps2,
+                                          decel=h.decel_mps2, emergencyDecel="9.0", tau="%.3f" % h.tau_s,
+                                          minGap="%.2f" % h.min_gap_m, length=h.length_m, delta="%.3f" % h.delta,
+                                          lcAssertive=lc_assertive, lcSpeedGain=h.lc_speed_gain,
+                                          actionStepLength=HUMAN_ACTION_STEP_S, speedFactor=h.speed_factor,
+                                          color="0.7,0.7,0.7")
+        share = "%.6f %.6f" % (1.0 - penetration, penetration)
+        return [human(HUMAN_VTYPE_ID, h.lc_assertive), human(HUMAN_RAMP_VTYPE_ID, h.ramp_lc_assertive),
+                '<vType id="%s" vClass="passenger" length="4.6" minGap="2.5" accel="2.0" decel="3.5" '
+                'emergencyDecel="9.0" speedFactor="%g" color="0.6,0.2,0.8"%s/>' % (
+                    CONTROLLED_VTYPE_ID, CONTROLLED_SPEED_FACTOR,
                     "".join(" %s=%s" % (k, quoteattr("%g" % v)) for k, v in sorted(self.controlled_vtype.items()))),
-                '</vTypeDistribution>']
+                '<vTypeDistribution %s/>' % _attrs(id="mix", vTypes="%s %s" % (HUMAN_VTYPE_ID, CONTROLLED_VTYPE_ID),
+                                                   probabilities=share),
+                '<vTypeDistribution %s/>' % _attrs(id="mix_ramp", vTypes="%s %s" % (HUMAN_RAMP_VTYPE_ID,
+                                                                                      CONTROLLED_VTYPE_ID),
+                                                   probabilities=share)]
 
     def _initial_vehicles(self):
         """The road at the window's start as the stations measured it (corridor.initial_state):
@@ -264,7 +277,8 @@ class Network:
                     vph = qi * share
                     if vph < 1.0 or e <= b:
                         continue
-                    flows.append((b, '<flow %s/>' % _attrs(id="f_%s_%s_%d" % (oid, did, i), type="mix", begin=b, end=e,
+                    flows.append((b, '<flow %s/>' % _attrs(id="f_%s_%s_%d" % (oid, did, i),
+                                                           type="mix" if oid == "m0" else "mix_ramp", begin=b, end=e,
                                                            **{"from": oid}, to=did, vehsPerHour="%.1f" % vph,
                                                            departLane=lane, departSpeed=speed)))
         flows.sort(key=lambda f: f[0])
