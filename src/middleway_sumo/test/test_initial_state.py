@@ -14,10 +14,11 @@ Expectations from outside the code under test:
 - a vehicle that starts on the edge before its off-ramp starts in a lane leading onto it
   (the network file's connections);
 - the main-line inflow gets onto the road as the top station measured it: in the file's
-  first 5 min (free flow at MM 70.09) SUMO inserts nearly as many vehicles at the top as the
+  first 10 min (free flow at MM 70.09) SUMO inserts nearly as many vehicles at the top as the
   station counted, without long waits, and at about the speed the station measured; the
   drivers from the on-ramps and from the main line have the lane-change parameters of the
-  README's model section, and SUMO draws the controlled vehicles' share p of both."""
+  README's model section, and SUMO draws the controlled vehicles' share p of the main line's
+  vehicles (on the ramps the controlled ones get in before waiting humans)."""
 import datetime
 import math
 import os
