@@ -98,8 +98,25 @@ check(0x2E4 not in ids and summary["refused"] == summary["forbidden_attempts"] =
       f"forbidden 0x2E4 never on the bus, every attempt refused ({summary['refused']}/{summary['forbidden_attempts']})")
 check(all(toyota_checksum_ok(i, d) for _, i, d in dump), f"Toyota checksum right on all {len(dump)} frames")
 sent = [r for r in ticks if r["sent"]]
-check([d[2].hex().upper() for d in dump] == [r["data"] for r in sent],
-      f"candump saw exactly the {len(sent)} frames the sender reported sent, in order")
+# The flap splits the drive in two: the frames written before vcan0 went down and those after
+# it came back. write() accepting a frame does not deliver it: the one frame still queued when
+# the interface goes down is dropped by the kernel (seen once in ~12 runs), so only the last
+# frame before the failed writes may be missing; everything else must match in order.
+tx_ticks = [r for r in ticks if r["transmit"]]
+failed = [i for i, r in enumerate(tx_ticks) if not r["sent"]]
+check(bool(failed) and failed == list(range(failed[0], failed[-1] + 1)),
+      f"the sender's writes failed in one run while vcan0 was down ({len(failed)} ticks)")
+if failed:
+    sent_pre = [r["data"] for r in tx_ticks[:failed[0]]]
+    sent_post = [r["data"] for r in tx_ticks[failed[-1] + 1:]]
+    split = max(range(1, len(dump)), key=lambda i: dump[i][0] - dump[i - 1][0])  # the down gap
+    seen_pre = [d[2].hex().upper() for d in dump[:split]]
+    seen_post = [d[2].hex().upper() for d in dump[split:]]
+    check(seen_post == sent_post,
+          f"after the interface came back candump saw exactly the {len(sent_post)} frames sent, in order")
+    check(seen_pre in (sent_pre, sent_pre[:-1]),
+          f"before it went down candump saw the {len(sent_pre)} frames sent, in order, "
+          f"but for at most the last one in flight ({len(seen_pre)} seen)")
 duration = ticks[-1]["t"] - ticks[0]["t"]
 rate = (len(ticks) - 1) / duration
 check(29.0 <= rate <= 31.0, f"tick rate {rate:.2f} Hz (30 Hz)")
