@@ -18,7 +18,11 @@ Expectations from outside the code under test:
   station counted, without long waits, and at about the speed the station measured; the
   drivers from the on-ramps and from the main line have the lane-change parameters of the
   README's model section, and SUMO draws the controlled vehicles' share p of the main line's
-  vehicles (on the ramps the controlled ones get in before waiting humans)."""
+  vehicles (on the ramps the controlled ones get in before waiting humans);
+- a human driver from an on-ramp is assertive only while merging: on its ramp and on the
+  acceleration lane (lane 0 of a 5-lane main edge, read from SUMO's network) its vType is
+  the ramp drivers', on any main-line lane it is the main line's, and it keeps the speed
+  factor SUMO drew for it."""
 import datetime
 import math
 import os
@@ -178,6 +182,47 @@ class MainLineInflow(unittest.TestCase):
         self.assertGreaterEqual(len(main), 0.85 * counted)
         self.assertLess(sum(delays) / len(delays), 20.0)
         self.assertGreater(depart_mps, 0.9 * measured_mps)
+
+
+class RampDriversMerge(unittest.TestCase):
+    def test_assertive_on_the_ramp_and_acceleration_lane_only(self):
+        t0 = unix("2024-07-08", 6, 30)
+        seen = {}   # vehicle -> (set of vTypes seen, set of speed factors)
+        wrong = []
+        lanes = {}
+
+        def observe(sim, t_s):
+            if round(t_s * 10) % 10:
+                return   # 1 Hz: the switch happens inside the step, before the observer
+            for vid, (vtype, road, lane, speed_factor) in sim.vehicle_types("f_on").items():
+                if vtype == N.CONTROLLED_VTYPE_ID or not road or road.startswith(":"):
+                    continue
+                if road.startswith("m"):
+                    key = "%s_%d" % (road, lane)
+                    if key not in lanes:
+                        lanes[key] = sim.edge_lanes(key)
+                    merging = lanes[key] == C.LANES + 1 and lane == 0
+                else:
+                    merging = road.startswith("on")   # its on-ramp ("off...": it has left at an exit)
+                want = N.HUMAN_RAMP_VTYPE_ID if merging else N.HUMAN_VTYPE_ID
+                if vtype != want:
+                    wrong.append((t_s, vid, vtype, road, lane))
+                types, factors = seen.setdefault(vid, (set(), set()))
+                types.add(vtype)
+                factors.add(speed_factor)
+
+        with tempfile.TemporaryDirectory() as work:
+            sched = os.path.join(work, "schedule.csv")
+            with open(sched, "w") as f:
+                f.write("time_s,gantry_id,mph\n")
+            run(RunConfig(rds=paths.rds_csv("2024-07-08"), gantries=paths.gantries_csv(), schedule=sched,
+                          penetration=0.0, style="normal", seed=1, work_dir=work, start_unix=t0, duration_s=120.0,
+                          mm_hi=MM_HI, mm_lo=MM_LO), observer=observe)
+        self.assertEqual(wrong[:5], [], "%d samples with the wrong vType" % len(wrong))
+        switched = [v for v, (types, _) in seen.items() if len(types) == 2]
+        print("ramp drivers seen: %d, seen both merging and merged: %d" % (len(seen), len(switched)))
+        self.assertGreater(len(switched), 50)
+        self.assertEqual([v for v, (_, factors) in seen.items() if len(factors) > 1], [])
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@
 #include <libsumo/libsumo.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <ctime>
@@ -38,6 +39,8 @@ SumoFleetConfig started(SumoFleetConfig c) {
       .integer("main_lanes", c.roads.main_lanes, 1, 10)
       .integer("speed_mode_barrier", c.speed_mode_barrier, 0, 63)  // SUMO's speed mode: 6 bits
       .integer("speed_mode_merge", c.speed_mode_merge, 0, 63);
+  check.require(c.ramp_type_id.empty() == c.merged_type_id.empty(),
+                "ramp_type_id, merged_type_id: give both or neither");
   if (!check.ok()) throw std::invalid_argument("SumoFleetRun: " + check.message());
   ms::Fleet{c.fleet};  // the fleet's own checks (the lane geometry is refilled from SUMO below)
   if (g_open.exchange(true)) throw std::runtime_error("SumoFleetRun: a SUMO run is already open in this process");
@@ -47,6 +50,12 @@ SumoFleetConfig started(SumoFleetConfig c) {
     const libsumo::TraCIPositionVector shape = libsumo::Lane::getShape(c.leftmost_lane);
     if (shape.value.empty()) throw std::runtime_error("lane '" + c.leftmost_lane + "' has no shape");
     c.fleet.leftmost_lane_y_m = shape.value.front().y;
+    if (!c.merged_type_id.empty()) {
+      const std::vector<std::string> types = libsumo::VehicleType::getIDList();
+      for (const std::string& t : {c.ramp_type_id, c.merged_type_id})
+        if (std::find(types.begin(), types.end(), t) == types.end())
+          throw std::invalid_argument("SumoFleetRun: vType '" + t + "' is not in the run's routes");
+    }
   } catch (...) {
     if (libsumo::Simulation::isLoaded()) libsumo::Simulation::close();
     g_open = false;
@@ -103,7 +112,10 @@ double SumoFleetRun::advance() {
   const double c1 = cpuNow();
   t_s_ = libsumo::Simulation::getTime();
   for (const std::string& vid : libsumo::Simulation::getDepartedIDList()) {
-    const bool ctl = libsumo::Vehicle::getTypeID(vid).rfind(config_.controlled_type_prefix, 0) == 0;
+    const std::string type = libsumo::Vehicle::getTypeID(vid);
+    const bool ctl = type.rfind(config_.controlled_type_prefix, 0) == 0;
+    if (!config_.ramp_type_id.empty() && type == config_.ramp_type_id)
+      merging_.push_back({vid, libsumo::Vehicle::getRoadID(vid)});
     Vehicle v;
     v.controlled = ctl;
     v.depart_s = t_s_;
@@ -132,6 +144,7 @@ double SumoFleetRun::advance() {
     }
     vehicles_.erase(it);
   }
+  switchMergedRampDrivers();
   last_collisions_.clear();
   for (const libsumo::TraCICollision& c : libsumo::Simulation::getCollisions())
     last_collisions_.push_back({c.collider, c.victim, c.colliderType, c.victimType, c.type, c.lane, c.colliderSpeed,
@@ -142,6 +155,26 @@ double SumoFleetRun::advance() {
   cost_.bookkeeping_s += cpuNow() - c1;
   ++cost_.steps;
   return t_s_;
+}
+
+void SumoFleetRun::switchMergedRampDrivers() {
+  std::size_t keep = 0;
+  for (std::size_t i = 0; i < merging_.size(); ++i) {
+    const Merging& m = merging_[i];
+    if (!vehicles_.count(m.vid)) continue;  // arrived (or removed by a collision) on the ramp
+    const std::string road = libsumo::Vehicle::getRoadID(m.vid);
+    // still merging: on its ramp, on a junction, teleporting (""), or on the acceleration lane
+    // (lane 0 of an acceleration edge, which ends without a connection)
+    bool merged = !road.empty() && road != m.depart_edge && road[0] != ':';
+    if (merged && config_.roads.acceleration_edges.count(road)) merged = libsumo::Vehicle::getLaneIndex(m.vid) > 0;
+    if (merged) {
+      libsumo::Vehicle::setType(m.vid, config_.merged_type_id);
+      ++counts_.ramp_merges;
+    } else if (keep++ != i) {
+      merging_[keep - 1] = std::move(merging_[i]);  // never onto itself: a self-move empties a string
+    }
+  }
+  merging_.resize(keep);
 }
 
 void SumoFleetRun::control(double stamp_s, const std::vector<double>& limits_mps, bool sample, bool keep_states) {

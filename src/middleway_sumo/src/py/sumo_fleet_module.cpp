@@ -59,7 +59,8 @@ PYBIND11_MODULE(sumo_fleet, m) {
                        double driver_reaction_s, std::string controlled_type_prefix, std::string visible_roads,
                        std::string sampled_roads, std::unordered_set<std::string> acceleration_edges,
                        std::unordered_map<std::string, std::string> exit_of, int main_lanes,
-                       std::string arrival_marker, double lead_range_m, double follower_range_m,
+                       std::string arrival_marker, std::string ramp_type_id, std::string merged_type_id,
+                       double lead_range_m, double follower_range_m,
                        int speed_mode_barrier, int speed_mode_merge, int run_seed,
                        std::map<std::string, double> controller_params) {
              if (drive_mode < 0 || drive_mode > 2) throw py::value_error("drive_mode must be 0, 1 or 2");
@@ -83,6 +84,8 @@ PYBIND11_MODULE(sumo_fleet, m) {
              c.sampled_roads = std::move(sampled_roads);
              c.roads = {std::move(acceleration_edges), std::move(exit_of), main_lanes};
              c.arrival_marker = std::move(arrival_marker);
+             c.ramp_type_id = std::move(ramp_type_id);
+             c.merged_type_id = std::move(merged_type_id);
              c.lead_range_m = lead_range_m;
              c.follower_range_m = follower_range_m;
              c.speed_mode_barrier = speed_mode_barrier;
@@ -104,6 +107,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
            py::arg("acceleration_edges") = std::unordered_set<std::string>{},
            py::arg("exit_of") = std::unordered_map<std::string, std::string>{},
            py::arg("main_lanes") = mw::RoadRules{}.main_lanes, py::arg("arrival_marker") = std::string(),
+           py::arg("ramp_type_id") = std::string(), py::arg("merged_type_id") = std::string(),
            py::arg("lead_range_m"), py::arg("follower_range_m"),
            py::arg("speed_mode_barrier") = mw::SumoFleetConfig{}.speed_mode_barrier,
            py::arg("speed_mode_merge") = mw::SumoFleetConfig{}.speed_mode_merge, py::arg("run_seed") = 1,
@@ -169,6 +173,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
                                py::dict d;
                                d["collisions"] = c.collisions;
                                d["teleports"] = c.teleports;
+                               d["ramp_merges"] = c.ramp_merges;
                                d["arrived"] = c.arrived;
                                d["arrived_end"] = c.arrived_end;
                                d["travel_time_sum_s"] = c.travel_time_sum_s;
@@ -224,6 +229,18 @@ PYBIND11_MODULE(sumo_fleet, m) {
              return d;
            },
            py::arg("lead_range_m"), "every vehicle: (road, y, speed, SUMO's leader id or '', its gap)")
+      .def("vehicle_types",
+           [](const mw::SumoFleetRun&, const std::string& id_prefix) {
+             py::dict d;
+             for (const std::string& vid : libsumo::Vehicle::getIDList()) {
+               if (vid.rfind(id_prefix, 0) != 0) continue;
+               d[py::str(vid)] = py::make_tuple(libsumo::Vehicle::getTypeID(vid), libsumo::Vehicle::getRoadID(vid),
+                                                libsumo::Vehicle::getLaneIndex(vid),
+                                                libsumo::Vehicle::getSpeedFactor(vid));
+             }
+             return d;
+           },
+           py::arg("id_prefix"), "the vehicles whose id starts with id_prefix: (vType, road, lane index, speed factor)")
       .def("teleports",
            [](const mw::SumoFleetRun&) {
              return py::make_tuple(libsumo::Simulation::getStartingTeleportIDList(),

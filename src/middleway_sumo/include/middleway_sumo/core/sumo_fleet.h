@@ -45,6 +45,9 @@ struct SumoFleetConfig {
   std::string sampled_roads = "m";        // ... and of those sampled for the all-vehicle metrics
   RoadRules roads;
   std::string arrival_marker;             // an arrived vehicle whose id contains it left at the downstream end
+  // A human driver from an on-ramp merges assertively (vType ramp_type_id) and drives like one
+  // from the main line (merged_type_id) once off its acceleration lane. Both empty: no switch.
+  std::string ramp_type_id, merged_type_id;
   double lead_range_m = 250.0;            // SUMO's leader search (the ACC's lead range)
   double follower_range_m = 60.0;         // "directly behind"
   int speed_mode_barrier = 0;             // all of SUMO's checks off: the barrier keeps the gap
@@ -66,6 +69,7 @@ struct SumoFleetCost {
 
 struct SumoFleetCounts {
   std::uint64_t collisions = 0, teleports = 0, arrived = 0, arrived_end = 0;
+  std::uint64_t ramp_merges = 0;   // ramp drivers switched to merged_type_id
   double travel_time_sum_s = 0.0;  // departed and arrived within the run
   std::uint64_t travel_time_n = 0;
 };
@@ -138,6 +142,11 @@ class SumoFleetRun {
   std::vector<Controlled> controlled_out_;
   std::vector<double> sample_x_, sample_v_;
   std::unordered_set<int> sumo_checks_;  // fleet ids in speed mode merge
+  struct Merging {
+    std::string vid, depart_edge;
+  };
+  std::vector<Merging> merging_;         // ramp drivers not yet off their acceleration lane
+  void switchMergedRampDrivers();
   std::vector<Collision> last_collisions_;
   SumoFleetCost cost_;
   SumoFleetCounts counts_;
