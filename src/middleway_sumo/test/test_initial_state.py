@@ -21,8 +21,8 @@ Expectations from outside the code under test:
   vehicles (on the ramps the controlled ones get in before waiting humans);
 - a human driver from an on-ramp is assertive only while merging: on its ramp and on the
   acceleration lane (lane 0 of a 5-lane main edge, read from SUMO's network) its vType is
-  the ramp drivers', on any main-line lane it is the main line's, and it keeps the speed
-  factor SUMO drew for it."""
+  the ramp drivers' and its lane-change model's lcAssertive (read back from SUMO) 3, on any
+  main-line lane the main line's vType and 1, and it keeps the speed factor SUMO drew for it."""
 import datetime
 import math
 import os
@@ -41,6 +41,7 @@ from middleway_sumo.ros import paths  # noqa: E402
 
 MM_HI, MM_LO = 70.1, 53.3
 PENETRATION = 0.1
+RAMP_LC_ASSERTIVE, MAIN_LC_ASSERTIVE = 3.0, 1.0   # the README's model section
 BRAKE_MPS2 = 3.5   # the controlled vType's decel (network._vtypes), the weakest brake on the road
 
 
@@ -165,7 +166,7 @@ class MainLineInflow(unittest.TestCase):
         ramps = [t for t in inserted if not t.get("id").startswith("f_m0_")]
         # the drivers of the README's model section: from an on-ramp lcAssertive 3, from the
         # main line SUMO's default 1, lcSpeedGain 0.2 for both
-        for group, human_lc_assertive in ((main, 1.0), (ramps, 3.0)):
+        for group, human_lc_assertive in ((main, MAIN_LC_ASSERTIVE), (ramps, RAMP_LC_ASSERTIVE)):
             humans = [t for t in group if t.get("vType") != N.CONTROLLED_VTYPE_ID]
             self.assertGreater(len(humans), 250)
             self.assertEqual({float(vtypes[t.get("vType")]["lcAssertive"]) for t in humans}, {human_lc_assertive})
@@ -194,7 +195,7 @@ class RampDriversMerge(unittest.TestCase):
         def observe(sim, t_s):
             if round(t_s * 10) % 10:
                 return   # 1 Hz: the switch happens inside the step, before the observer
-            for vid, (vtype, road, lane, speed_factor) in sim.vehicle_types("f_on").items():
+            for vid, (vtype, road, lane, speed_factor, lc_assertive) in sim.vehicle_types("f_on").items():
                 if vtype == N.CONTROLLED_VTYPE_ID or not road or road.startswith(":"):
                     continue
                 if road.startswith("m"):
@@ -205,8 +206,10 @@ class RampDriversMerge(unittest.TestCase):
                 else:
                     merging = road.startswith("on")   # its on-ramp ("off...": it has left at an exit)
                 want = N.HUMAN_RAMP_VTYPE_ID if merging else N.HUMAN_VTYPE_ID
-                if vtype != want:
-                    wrong.append((t_s, vid, vtype, road, lane))
+                # the lane-change model's own parameter, not only the vType's name
+                want_lca = RAMP_LC_ASSERTIVE if merging else MAIN_LC_ASSERTIVE
+                if vtype != want or float(lc_assertive) != want_lca:
+                    wrong.append((t_s, vid, vtype, lc_assertive, road, lane))
                 types, factors = seen.setdefault(vid, (set(), set()))
                 types.add(vtype)
                 factors.add(speed_factor)
@@ -218,7 +221,7 @@ class RampDriversMerge(unittest.TestCase):
             run(RunConfig(rds=paths.rds_csv("2024-07-08"), gantries=paths.gantries_csv(), schedule=sched,
                           penetration=0.0, style="normal", seed=1, work_dir=work, start_unix=t0, duration_s=120.0,
                           mm_hi=MM_HI, mm_lo=MM_LO), observer=observe)
-        self.assertEqual(wrong[:5], [], "%d samples with the wrong vType" % len(wrong))
+        self.assertEqual(wrong[:5], [], "%d samples with the wrong vType or lcAssertive" % len(wrong))
         switched = [v for v, (types, _) in seen.items() if len(types) == 2]
         print("ramp drivers seen: %d, seen both merging and merged: %d" % (len(seen), len(switched)))
         self.assertGreater(len(switched), 50)

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <stdexcept>
 
@@ -26,6 +27,13 @@ double cpuNow() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
+// SUMO reads parameters from strings: full precision, no locale
+std::string toString(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 bool startsWithOneOf(const std::string& road, const std::string& first_chars) {
   return !road.empty() && first_chars.find(road[0]) != std::string::npos;
 }
@@ -41,6 +49,7 @@ SumoFleetConfig started(SumoFleetConfig c) {
       .integer("speed_mode_merge", c.speed_mode_merge, 0, 63);
   check.require(c.ramp_type_id.empty() == c.merged_type_id.empty(),
                 "ramp_type_id, merged_type_id: give both or neither");
+  for (const auto& [name, value] : c.merged_lc_params) check.finite("merged_lc_params/" + name, value);
   if (!check.ok()) throw std::invalid_argument("SumoFleetRun: " + check.message());
   ms::Fleet{c.fleet};  // the fleet's own checks (the lane geometry is refilled from SUMO below)
   if (g_open.exchange(true)) throw std::runtime_error("SumoFleetRun: a SUMO run is already open in this process");
@@ -169,6 +178,8 @@ void SumoFleetRun::switchMergedRampDrivers() {
     if (merged && config_.roads.acceleration_edges.count(road)) merged = libsumo::Vehicle::getLaneIndex(m.vid) > 0;
     if (merged) {
       libsumo::Vehicle::setType(m.vid, config_.merged_type_id);
+      for (const auto& [name, value] : config_.merged_lc_params)
+        libsumo::Vehicle::setParameter(m.vid, "laneChangeModel." + name, toString(value));
       ++counts_.ramp_merges;
     } else if (keep++ != i) {
       merging_[keep - 1] = std::move(merging_[i]);  // never onto itself: a self-move empties a string

@@ -60,6 +60,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
                        std::string sampled_roads, std::unordered_set<std::string> acceleration_edges,
                        std::unordered_map<std::string, std::string> exit_of, int main_lanes,
                        std::string arrival_marker, std::string ramp_type_id, std::string merged_type_id,
+                       std::map<std::string, double> merged_lc_params,
                        double lead_range_m, double follower_range_m,
                        int speed_mode_barrier, int speed_mode_merge, int run_seed,
                        std::map<std::string, double> controller_params) {
@@ -86,6 +87,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
              c.arrival_marker = std::move(arrival_marker);
              c.ramp_type_id = std::move(ramp_type_id);
              c.merged_type_id = std::move(merged_type_id);
+             c.merged_lc_params = std::move(merged_lc_params);
              c.lead_range_m = lead_range_m;
              c.follower_range_m = follower_range_m;
              c.speed_mode_barrier = speed_mode_barrier;
@@ -108,6 +110,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
            py::arg("exit_of") = std::unordered_map<std::string, std::string>{},
            py::arg("main_lanes") = mw::RoadRules{}.main_lanes, py::arg("arrival_marker") = std::string(),
            py::arg("ramp_type_id") = std::string(), py::arg("merged_type_id") = std::string(),
+           py::arg("merged_lc_params") = std::map<std::string, double>{},
            py::arg("lead_range_m"), py::arg("follower_range_m"),
            py::arg("speed_mode_barrier") = mw::SumoFleetConfig{}.speed_mode_barrier,
            py::arg("speed_mode_merge") = mw::SumoFleetConfig{}.speed_mode_merge, py::arg("run_seed") = 1,
@@ -236,11 +239,13 @@ PYBIND11_MODULE(sumo_fleet, m) {
                if (vid.rfind(id_prefix, 0) != 0) continue;
                d[py::str(vid)] = py::make_tuple(libsumo::Vehicle::getTypeID(vid), libsumo::Vehicle::getRoadID(vid),
                                                 libsumo::Vehicle::getLaneIndex(vid),
-                                                libsumo::Vehicle::getSpeedFactor(vid));
+                                                libsumo::Vehicle::getSpeedFactor(vid),
+                                                libsumo::Vehicle::getParameter(vid, "laneChangeModel.lcAssertive"));
              }
              return d;
            },
-           py::arg("id_prefix"), "the vehicles whose id starts with id_prefix: (vType, road, lane index, speed factor)")
+           py::arg("id_prefix"), "the vehicles whose id starts with id_prefix: (vType, road, lane index, speed factor, "
+           "the lane-change model's lcAssertive)")
       .def("teleports",
            [](const mw::SumoFleetRun&) {
              return py::make_tuple(libsumo::Simulation::getStartingTeleportIDList(),

@@ -47,7 +47,10 @@ struct SumoFleetConfig {
   std::string arrival_marker;             // an arrived vehicle whose id contains it left at the downstream end
   // A human driver from an on-ramp merges assertively (vType ramp_type_id) and drives like one
   // from the main line (merged_type_id) once off its acceleration lane. Both empty: no switch.
+  // SUMO's lane-change model keeps the parameters of the vType it was built with, so the
+  // switch also sets merged_lc_params (name -> value, e.g. lcAssertive -> 1) on it.
   std::string ramp_type_id, merged_type_id;
+  std::map<std::string, double> merged_lc_params;
   double lead_range_m = 250.0;            // SUMO's leader search (the ACC's lead range)
   double follower_range_m = 60.0;         // "directly behind"
   int speed_mode_barrier = 0;             // all of SUMO's checks off: the barrier keeps the gap

@@ -194,7 +194,8 @@ def open_run(sumo_args, leftmost_lane, drive_mode, seed, visible_roads="m:", sam
     if net is not None:
         roads = dict(acceleration_edges={e for e, (_, _, lane0) in net.edge_x.items() if lane0 == 1},
                      exit_of=dict(net.exit_edge), main_lanes=C.LANES, arrival_marker="_%s_" % net.main_edges[-1],
-                     ramp_type_id=HUMAN_RAMP_VTYPE_ID, merged_type_id=HUMAN_VTYPE_ID)
+                     ramp_type_id=HUMAN_RAMP_VTYPE_ID, merged_type_id=HUMAN_VTYPE_ID,
+                     merged_lc_params={"lcAssertive": net.human.lc_assertive})
     return Run(sumo_args=sumo_args, leftmost_lane=leftmost_lane, drive_mode=drive_mode, set_speed_mps=SET_SPEED_MPS,
                step_s=STEP_S, radar_period_s=RADAR_PERIOD_S, min_gap_m=MIN_GAP_M,
                paper_rule_tol_mps=PAPER_RULE_TOL_MPS, hard_brake_mps2=HARD_BRAKE_MPS2,
