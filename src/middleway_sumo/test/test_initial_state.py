@@ -19,10 +19,11 @@ Expectations from outside the code under test:
   drivers from the on-ramps and from the main line have the lane-change parameters of the
   README's model section, and SUMO draws the controlled vehicles' share p of the main line's
   vehicles (on the ramps the controlled ones get in before waiting humans);
-- a human driver from an on-ramp is assertive only while merging: on its ramp and on the
-  acceleration lane (lane 0 of a 5-lane main edge, read from SUMO's network) its vType is
-  the ramp drivers' and its lane-change model's lcAssertive (read back from SUMO) 3, on any
-  main-line lane the main line's vType and 1, and it keeps the speed factor SUMO drew for it."""
+- with the variant human/merged_lc_assertive = 1, a human driver from an on-ramp is assertive
+  only while merging: on its ramp and on the acceleration lane (lane 0 of a 5-lane main edge,
+  read from SUMO's network) its lane-change model's lcAssertive (read back from SUMO) is 3,
+  on any main-line lane 1; it keeps its vType (where it came from) and the speed factor SUMO
+  drew for it."""
 import datetime
 import math
 import os
@@ -42,6 +43,7 @@ from middleway_sumo.ros import paths  # noqa: E402
 MM_HI, MM_LO = 70.1, 53.3
 PENETRATION = 0.1
 RAMP_LC_ASSERTIVE, MAIN_LC_ASSERTIVE = 3.0, 1.0   # the README's model section
+MERGED_LC_ASSERTIVE = 1.0                          # the variant RampDriversMerge runs
 BRAKE_MPS2 = 3.5   # the controlled vType's decel (network._vtypes), the weakest brake on the road
 
 
@@ -186,15 +188,17 @@ class MainLineInflow(unittest.TestCase):
 
 
 class RampDriversMerge(unittest.TestCase):
-    def test_assertive_on_the_ramp_and_acceleration_lane_only(self):
-        t0 = unix("2024-07-08", 6, 30)
-        seen = {}   # vehicle -> (set of vTypes seen, set of speed factors)
-        wrong = []
-        lanes = {}
+    @staticmethod
+    def _ramp_drivers(duration_s, merged_lc_assertive):
+        """Runs the whole corridor from 06:30 at p = 0, with the variant human/merged_lc_assertive
+        when given; at 1 Hz (the switch happens inside the step, before the observer) each human
+        from an on-ramp -> [(merging, vType, lcAssertive of its lane-change model, speed factor)],
+        merging: on its on-ramp or on lane 0 of a 5-lane main edge (SUMO's network)."""
+        seen, lanes = {}, {}
 
         def observe(sim, t_s):
             if round(t_s * 10) % 10:
-                return   # 1 Hz: the switch happens inside the step, before the observer
+                return
             for vid, (vtype, road, lane, speed_factor, lc_assertive) in sim.vehicle_types("f_on").items():
                 if vtype == N.CONTROLLED_VTYPE_ID or not road or road.startswith(":"):
                     continue
@@ -205,27 +209,37 @@ class RampDriversMerge(unittest.TestCase):
                     merging = lanes[key] == C.LANES + 1 and lane == 0
                 else:
                     merging = road.startswith("on")   # its on-ramp ("off...": it has left at an exit)
-                want = N.HUMAN_RAMP_VTYPE_ID if merging else N.HUMAN_VTYPE_ID
-                # the lane-change model's own parameter, not only the vType's name
-                want_lca = RAMP_LC_ASSERTIVE if merging else MAIN_LC_ASSERTIVE
-                if vtype != want or float(lc_assertive) != want_lca:
-                    wrong.append((t_s, vid, vtype, lc_assertive, road, lane))
-                types, factors = seen.setdefault(vid, (set(), set()))
-                types.add(vtype)
-                factors.add(speed_factor)
+                seen.setdefault(vid, []).append((merging, vtype, float(lc_assertive), speed_factor))
 
+        variant = {} if merged_lc_assertive is None else {"human/merged_lc_assertive": merged_lc_assertive}
         with tempfile.TemporaryDirectory() as work:
             sched = os.path.join(work, "schedule.csv")
             with open(sched, "w") as f:
                 f.write("time_s,gantry_id,mph\n")
             run(RunConfig(rds=paths.rds_csv("2024-07-08"), gantries=paths.gantries_csv(), schedule=sched,
-                          penetration=0.0, style="normal", seed=1, work_dir=work, start_unix=t0, duration_s=120.0,
-                          mm_hi=MM_HI, mm_lo=MM_LO), observer=observe)
+                          penetration=0.0, style="normal", seed=1, work_dir=work,
+                          start_unix=unix("2024-07-08", 6, 30), duration_s=duration_s, mm_hi=MM_HI, mm_lo=MM_LO,
+                          controller_params=variant), observer=observe)
+        return seen
+
+    def test_assertive_on_the_ramp_and_acceleration_lane_only(self):
+        seen = self._ramp_drivers(120.0, MERGED_LC_ASSERTIVE)
+        # the lane-change model's own parameter (SUMO's LC2013 keeps its vType's); the vType
+        # (where the driver came from) stays
+        wrong = [(vid, s) for vid, samples in seen.items() for s in samples
+                 if s[1] != N.HUMAN_RAMP_VTYPE_ID or s[2] != (RAMP_LC_ASSERTIVE if s[0] else MERGED_LC_ASSERTIVE)]
         self.assertEqual(wrong[:5], [], "%d samples with the wrong vType or lcAssertive" % len(wrong))
-        switched = [v for v, (types, _) in seen.items() if len(types) == 2]
+        switched = [vid for vid, samples in seen.items() if {s[0] for s in samples} == {True, False}]
         print("ramp drivers seen: %d, seen both merging and merged: %d" % (len(seen), len(switched)))
         self.assertGreater(len(switched), 50)
-        self.assertEqual([v for v, (_, factors) in seen.items() if len(factors) > 1], [])
+        self.assertEqual([vid for vid, samples in seen.items() if len({s[3] for s in samples}) > 1], [])
+
+    def test_the_model_keeps_them_assertive_on_the_main_line(self):
+        # the README's model: merged_lc_assertive = ramp_lc_assertive (3), no switch
+        seen = self._ramp_drivers(60.0, None)
+        merged = [s for samples in seen.values() for s in samples if not s[0]]
+        self.assertGreater(len(merged), 100)
+        self.assertEqual({s[2] for samples in seen.values() for s in samples}, {RAMP_LC_ASSERTIVE})
 
 
 if __name__ == "__main__":

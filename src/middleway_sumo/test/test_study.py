@@ -112,6 +112,13 @@ class Study(unittest.TestCase):
                   "--controller-param: driver/lc_assertive = inf outside [0.1, 10]"),
                  (["--penetration", "0", "--controller-param", "driver/lc_cooperative=1"],
                   "--controller-param: unknown parameter driver/lc_cooperative"),
+                 # the human drivers' variant: a ramp driver's lcAssertive after its merge, [0.1, 10]
+                 (["--penetration", "0", "--controller-param", "human/merged_lc_assertive=0"],
+                  "--controller-param: human/merged_lc_assertive = 0 outside [0.1, 10]"),
+                 (["--penetration", "0", "--controller-param", "human/merged_lc_assertive=nan"],
+                  "--controller-param: human/merged_lc_assertive = nan outside [0.1, 10]"),
+                 (["--penetration", "0", "--controller-param", "human/tau_s=1"],
+                  "--controller-param: unknown parameter human/tau_s"),
                  # the table in self.serial holds the car's own laws: no runs of a variant added to it
                  (["--penetration", "0", "--controller-param", "speed_controller/cbf_t_min_s=1",
                    "--out", self.serial], "use another --out"),

@@ -47,8 +47,8 @@ SumoFleetConfig started(SumoFleetConfig c) {
       .integer("main_lanes", c.roads.main_lanes, 1, 10)
       .integer("speed_mode_barrier", c.speed_mode_barrier, 0, 63)  // SUMO's speed mode: 6 bits
       .integer("speed_mode_merge", c.speed_mode_merge, 0, 63);
-  check.require(c.ramp_type_id.empty() == c.merged_type_id.empty(),
-                "ramp_type_id, merged_type_id: give both or neither");
+  check.require(c.ramp_type_id.empty() == c.merged_lc_params.empty(),
+                "ramp_type_id, merged_lc_params: give both or neither");
   for (const auto& [name, value] : c.merged_lc_params) check.finite("merged_lc_params/" + name, value);
   if (!check.ok()) throw std::invalid_argument("SumoFleetRun: " + check.message());
   ms::Fleet{c.fleet};  // the fleet's own checks (the lane geometry is refilled from SUMO below)
@@ -59,11 +59,10 @@ SumoFleetConfig started(SumoFleetConfig c) {
     const libsumo::TraCIPositionVector shape = libsumo::Lane::getShape(c.leftmost_lane);
     if (shape.value.empty()) throw std::runtime_error("lane '" + c.leftmost_lane + "' has no shape");
     c.fleet.leftmost_lane_y_m = shape.value.front().y;
-    if (!c.merged_type_id.empty()) {
+    if (!c.ramp_type_id.empty()) {
       const std::vector<std::string> types = libsumo::VehicleType::getIDList();
-      for (const std::string& t : {c.ramp_type_id, c.merged_type_id})
-        if (std::find(types.begin(), types.end(), t) == types.end())
-          throw std::invalid_argument("SumoFleetRun: vType '" + t + "' is not in the run's routes");
+      if (std::find(types.begin(), types.end(), c.ramp_type_id) == types.end())
+        throw std::invalid_argument("SumoFleetRun: vType '" + c.ramp_type_id + "' is not in the run's routes");
     }
   } catch (...) {
     if (libsumo::Simulation::isLoaded()) libsumo::Simulation::close();
@@ -177,7 +176,6 @@ void SumoFleetRun::switchMergedRampDrivers() {
     bool merged = !road.empty() && road != m.depart_edge && road[0] != ':';
     if (merged && config_.roads.acceleration_edges.count(road)) merged = libsumo::Vehicle::getLaneIndex(m.vid) > 0;
     if (merged) {
-      libsumo::Vehicle::setType(m.vid, config_.merged_type_id);
       for (const auto& [name, value] : config_.merged_lc_params)
         libsumo::Vehicle::setParameter(m.vid, "laneChangeModel." + name, toString(value));
       ++counts_.ramp_merges;

@@ -59,7 +59,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
                        double driver_reaction_s, std::string controlled_type_prefix, std::string visible_roads,
                        std::string sampled_roads, std::unordered_set<std::string> acceleration_edges,
                        std::unordered_map<std::string, std::string> exit_of, int main_lanes,
-                       std::string arrival_marker, std::string ramp_type_id, std::string merged_type_id,
+                       std::string arrival_marker, std::string ramp_type_id,
                        std::map<std::string, double> merged_lc_params,
                        double lead_range_m, double follower_range_m,
                        int speed_mode_barrier, int speed_mode_merge, int run_seed,
@@ -86,7 +86,6 @@ PYBIND11_MODULE(sumo_fleet, m) {
              c.roads = {std::move(acceleration_edges), std::move(exit_of), main_lanes};
              c.arrival_marker = std::move(arrival_marker);
              c.ramp_type_id = std::move(ramp_type_id);
-             c.merged_type_id = std::move(merged_type_id);
              c.merged_lc_params = std::move(merged_lc_params);
              c.lead_range_m = lead_range_m;
              c.follower_range_m = follower_range_m;
@@ -109,8 +108,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
            py::arg("acceleration_edges") = std::unordered_set<std::string>{},
            py::arg("exit_of") = std::unordered_map<std::string, std::string>{},
            py::arg("main_lanes") = mw::RoadRules{}.main_lanes, py::arg("arrival_marker") = std::string(),
-           py::arg("ramp_type_id") = std::string(), py::arg("merged_type_id") = std::string(),
-           py::arg("merged_lc_params") = std::map<std::string, double>{},
+           py::arg("ramp_type_id") = std::string(),            py::arg("merged_lc_params") = std::map<std::string, double>{},
            py::arg("lead_range_m"), py::arg("follower_range_m"),
            py::arg("speed_mode_barrier") = mw::SumoFleetConfig{}.speed_mode_barrier,
            py::arg("speed_mode_merge") = mw::SumoFleetConfig{}.speed_mode_merge, py::arg("run_seed") = 1,

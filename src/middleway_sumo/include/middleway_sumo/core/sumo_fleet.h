@@ -45,11 +45,11 @@ struct SumoFleetConfig {
   std::string sampled_roads = "m";        // ... and of those sampled for the all-vehicle metrics
   RoadRules roads;
   std::string arrival_marker;             // an arrived vehicle whose id contains it left at the downstream end
-  // A human driver from an on-ramp merges assertively (vType ramp_type_id) and drives like one
-  // from the main line (merged_type_id) once off its acceleration lane. Both empty: no switch.
-  // SUMO's lane-change model keeps the parameters of the vType it was built with, so the
-  // switch also sets merged_lc_params (name -> value, e.g. lcAssertive -> 1) on it.
-  std::string ramp_type_id, merged_type_id;
+  // A human driver from an on-ramp (vType ramp_type_id) gets merged_lc_params (lane-change
+  // model parameter -> value, e.g. lcAssertive -> 1) once off its acceleration lane; its vType,
+  // which says where it came from, stays. Empty ramp_type_id: no switch. (setType would not do:
+  // SUMO's lane-change model keeps the parameters of the vType it was built with.)
+  std::string ramp_type_id;
   std::map<std::string, double> merged_lc_params;
   double lead_range_m = 250.0;            // SUMO's leader search (the ACC's lead range)
   double follower_range_m = 60.0;         // "directly behind"
@@ -72,7 +72,7 @@ struct SumoFleetCost {
 
 struct SumoFleetCounts {
   std::uint64_t collisions = 0, teleports = 0, arrived = 0, arrived_end = 0;
-  std::uint64_t ramp_merges = 0;   // ramp drivers switched to merged_type_id
+  std::uint64_t ramp_merges = 0;   // ramp drivers given merged_lc_params
   double travel_time_sum_s = 0.0;  // departed and arrived within the run
   std::uint64_t travel_time_n = 0;
 };

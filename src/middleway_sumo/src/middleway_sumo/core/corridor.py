@@ -229,6 +229,9 @@ class HumanDriver:
     lc_assertive: float = 1.0
     ramp_lc_assertive: float = 3.0
     lc_speed_gain: float = 0.2
+    # a ramp driver's lcAssertive once off its acceleration lane (chosen by the same RMSE among
+    # 1, 2 and 3: README, "Ramp drivers after the merge"); equal to ramp_lc_assertive: no switch
+    merged_lc_assertive: float = 3.0
 
     @property
     def speed_factor(self):

@@ -1,6 +1,7 @@
 """Writes the SUMO network (plain XML -> netconvert), the demand and the detectors/gantry
 signs of a corridor window. Everything from the corridor module's tables and rules."""
 import bisect
+import dataclasses
 import math
 import os
 import subprocess
@@ -46,9 +47,11 @@ def _attrs(**kw):
 class Network:
     """A window [mm_lo, mm_hi] of the corridor over [t0, t1) (unix s)."""
 
-    def __init__(self, rds, gantry_table, mm_hi, mm_lo, t0, t1, human=None, initial_state=True, controlled_vtype=None):
+    def __init__(self, rds, gantry_table, mm_hi, mm_lo, t0, t1, human=None, initial_state=True, controlled_vtype=None,
+                 human_params=None):
         """controlled_vtype: further attributes of the controlled vehicles' vType (their driver's
-        lane changes, simulation.DRIVER_PARAMS); None: SUMO's defaults."""
+        lane changes, simulation.DRIVER_PARAMS); None: SUMO's defaults. human_params: HumanDriver
+        fields replaced after the fit (simulation.HUMAN_PARAMS)."""
         self.rds, self.mm_hi, self.mm_lo, self.t0, self.t1 = rds, mm_hi, mm_lo, t0, t1
         self.gantry_table = gantry_table
         self.stations = [mm for mm in rds.stations_mm if mm_lo <= mm <= mm_hi]
@@ -57,6 +60,8 @@ class Network:
         # human drivers: IDM fitted to the stations' fundamental diagram and the queue discharge
         self.capacity_veh_s = C.discharge_flow_veh_s(rds, t0, t1, self.stations)
         self.human = human if human is not None else C.fit_human_driver(rds, self.capacity_veh_s)
+        if human_params:
+            self.human = dataclasses.replace(self.human, **human_params)
         self.initial_state = initial_state
         self.controlled_vtype = dict(controlled_vtype or {})
         self.ramps, self.station_flows = C.derive_ramps(rds, t0, t1, self.stations)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from . import corridor as C
 from .env import setup, sumo_binary
-from .network import CONTROLLED_VTYPE_ID, HUMAN_RAMP_VTYPE_ID, HUMAN_VTYPE_ID, Network
+from .network import CONTROLLED_VTYPE_ID, HUMAN_RAMP_VTYPE_ID, Network
 from .radar import lead_max_range_m
 
 STEP_S = 0.1
@@ -66,17 +66,22 @@ def valid_time_to_teleport(s):
 # lcAssertive divides the gap LC2013 requires; its range here (ASSUMED) is a tenth to ten times
 # SUMO's default 1 (the humans' RMSE choice is 3, network.Network).
 DRIVER_PARAMS = {"driver/lc_assertive": ("lcAssertive", 0.1, 10.0)}
+# a variant of the human drivers (corridor.HumanDriver field, range): the model's sensitivity
+HUMAN_PARAMS = {"human/merged_lc_assertive": ("merged_lc_assertive", 0.1, 10.0)}
 
 
 def split_variant(params):
-    """A design variant -> (the pipeline's params for the C++ run, the driver's vType attributes)."""
-    pipeline, vtype = {}, {}
+    """A variant -> (the pipeline's params for the C++ run, the driver's vType attributes, the
+    human drivers' HumanDriver fields)."""
+    pipeline, vtype, human = {}, {}, {}
     for name, value in (params or {}).items():
         if name in DRIVER_PARAMS:
             vtype[DRIVER_PARAMS[name][0]] = value
+        elif name in HUMAN_PARAMS:
+            human[HUMAN_PARAMS[name][0]] = value
         else:
             pipeline[name] = value
-    return pipeline, vtype
+    return pipeline, vtype, human
 
 
 def variant_error(params):
@@ -84,10 +89,12 @@ def variant_error(params):
     ranges, the rest by the C++ pipeline's own check (its parameters and ranges, as on the car)."""
     from middleway_sumo.sumo_fleet import check_controller_params
     for name, value in sorted((params or {}).items()):
-        if name.startswith("driver/"):
-            if name not in DRIVER_PARAMS:
-                return "unknown parameter %s (driver: %s)" % (name, ", ".join(sorted(DRIVER_PARAMS)))
-            _, lo, hi = DRIVER_PARAMS[name]
+        for prefix, known in (("driver/", DRIVER_PARAMS), ("human/", HUMAN_PARAMS)):
+            if not name.startswith(prefix):
+                continue
+            if name not in known:
+                return "unknown parameter %s (%s %s)" % (name, prefix[:-1], ", ".join(sorted(known)))
+            _, lo, hi = known[name]
             if not (lo <= value <= hi):   # also false for NaN
                 return "%s = %g outside [%g, %g]" % (name, value, lo, hi)
     return check_controller_params(split_variant(params)[0])
@@ -113,7 +120,8 @@ class RunConfig:
     record_stations: bool = False
     # a design variant of the car's laws: {"<nodelet>/<parameter>": value} as in the controller's
     # config/middleway.yaml (e.g. "speed_controller/cbf_t_min_s"), or of its driver's lane changes
-    # ("driver/lc_assertive", DRIVER_PARAMS); empty: the car's own numbers and SUMO's defaults
+    # ("driver/lc_assertive", DRIVER_PARAMS), or a variant of the human drivers (HUMAN_PARAMS);
+    # empty: the car's own numbers, SUMO's defaults and the README's human drivers
     controller_params: dict = dataclasses.field(default_factory=dict)
     time_to_teleport_s: float = TIME_TO_TELEPORT_S
 
@@ -193,9 +201,9 @@ def open_run(sumo_args, leftmost_lane, drive_mode, seed, visible_roads="m:", sam
     roads = {}
     if net is not None:
         roads = dict(acceleration_edges={e for e, (_, _, lane0) in net.edge_x.items() if lane0 == 1},
-                     exit_of=dict(net.exit_edge), main_lanes=C.LANES, arrival_marker="_%s_" % net.main_edges[-1],
-                     ramp_type_id=HUMAN_RAMP_VTYPE_ID, merged_type_id=HUMAN_VTYPE_ID,
-                     merged_lc_params={"lcAssertive": net.human.lc_assertive})
+                     exit_of=dict(net.exit_edge), main_lanes=C.LANES, arrival_marker="_%s_" % net.main_edges[-1])
+        if net.human.merged_lc_assertive != net.human.ramp_lc_assertive:
+            roads.update(ramp_type_id=HUMAN_RAMP_VTYPE_ID, merged_lc_params={"lcAssertive": net.human.merged_lc_assertive})
     return Run(sumo_args=sumo_args, leftmost_lane=leftmost_lane, drive_mode=drive_mode, set_speed_mps=SET_SPEED_MPS,
                step_s=STEP_S, radar_period_s=RADAR_PERIOD_S, min_gap_m=MIN_GAP_M,
                paper_rule_tol_mps=PAPER_RULE_TOL_MPS, hard_brake_mps2=HARD_BRAKE_MPS2,
@@ -232,13 +240,14 @@ def run(cfg: RunConfig, trace=None, progress=None, observer=None):
     why = variant_error(cfg.controller_params)
     if why:
         raise ValueError("controller_params: " + why)
-    pipeline_params, driver_vtype = split_variant(cfg.controller_params)
+    pipeline_params, driver_vtype, human_params = split_variant(cfg.controller_params)
     rds = C.load_rds(cfg.rds)
     gantries = C.load_westbound_gantries(cfg.gantries)
     sched = load_schedule(cfg.schedule)
     t0 = cfg.start_unix if cfg.start_unix is not None else rds.times_unix[0]
     dur = cfg.duration_s if cfg.duration_s is not None else rds.times_unix[-1] - t0
-    net = Network(rds, gantries, cfg.mm_hi, cfg.mm_lo, t0, t0 + dur, controlled_vtype=driver_vtype).write(
+    net = Network(rds, gantries, cfg.mm_hi, cfg.mm_lo, t0, t0 + dur, controlled_vtype=driver_vtype,
+                  human_params=human_params).write(
         cfg.work_dir, cfg.penetration)
     g_x = sorted((net.x(mm), g) for g, mm in net.gantries())
     g_xs = np.array([gx for gx, _ in g_x])
