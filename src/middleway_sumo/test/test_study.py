@@ -117,6 +117,8 @@ class Study(unittest.TestCase):
                   "--controller-param: human/merged_lc_assertive = 0 outside [0.1, 10]"),
                  (["--penetration", "0", "--controller-param", "human/merged_lc_assertive=nan"],
                   "--controller-param: human/merged_lc_assertive = nan outside [0.1, 10]"),
+                 (["--penetration", "0", "--controller-param", "human/merged_lc_assertive=inf"],
+                  "--controller-param: human/merged_lc_assertive = inf outside [0.1, 10]"),
                  (["--penetration", "0", "--controller-param", "human/tau_s=1"],
                   "--controller-param: unknown parameter human/tau_s"),
                  # the table in self.serial holds the car's own laws: no runs of a variant added to it
