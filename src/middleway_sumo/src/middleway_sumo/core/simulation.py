@@ -85,15 +85,16 @@ def split_variant(params):
 
 
 def variant_error(params):
-    """"" when a run accepts this design variant, else why not: driver/ items by DRIVER_PARAMS'
-    ranges, the rest by the C++ pipeline's own check (its parameters and ranges, as on the car)."""
+    """"" when a run accepts this variant, else why not: driver/ and human/ items by the ranges of
+    DRIVER_PARAMS and HUMAN_PARAMS, the rest by the C++ pipeline's own check (its parameters and
+    ranges, as on the car)."""
     from middleway_sumo.sumo_fleet import check_controller_params
     for name, value in sorted((params or {}).items()):
         for prefix, known in (("driver/", DRIVER_PARAMS), ("human/", HUMAN_PARAMS)):
             if not name.startswith(prefix):
                 continue
             if name not in known:
-                return "unknown parameter %s (%s %s)" % (name, prefix[:-1], ", ".join(sorted(known)))
+                return "unknown parameter %s (%s: %s)" % (name, prefix[:-1], ", ".join(sorted(known)))
             _, lo, hi = known[name]
             if not (lo <= value <= hi):   # also false for NaN
                 return "%s = %g outside [%g, %g]" % (name, value, lo, hi)
