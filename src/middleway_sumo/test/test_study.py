@@ -508,6 +508,16 @@ class RunRefusesBadParameters(unittest.TestCase):
             with self.assertRaises(ValueError, msg=str(params)) as cm:
                 Run(**dict(ok, controller_params=params))
             self.assertIn(msg, str(cm.exception))
+        # the ramp drivers' switch: finite lane-change parameters, and a vType with them
+        for extra, msg in (({"ramp_type_id": "r", "merged_lc_params": {"lcAssertive": math.nan}},
+                            "merged_lc_params/lcAssertive"),
+                           ({"ramp_type_id": "r", "merged_lc_params": {"lcAssertive": math.inf}},
+                            "merged_lc_params/lcAssertive"),
+                           ({"ramp_type_id": "r"}, "ramp_type_id, merged_lc_params: give both or neither"),
+                           ({"merged_lc_params": {"lcAssertive": 1.0}}, "give both or neither")):
+            with self.assertRaises(ValueError, msg=str(extra)) as cm:
+                Run(**dict(ok, **extra))
+            self.assertIn(msg, str(cm.exception))
 
     def test_run_config_refusals(self):
         # simulation.run checks the RunConfig numbers the tools do not see (a caller from Python)

@@ -178,7 +178,6 @@ void SumoFleetRun::switchMergedRampDrivers() {
     if (merged) {
       for (const auto& [name, value] : config_.merged_lc_params)
         libsumo::Vehicle::setParameter(m.vid, "laneChangeModel." + name, toString(value));
-      ++counts_.ramp_merges;
     } else if (keep++ != i) {
       merging_[keep - 1] = std::move(merging_[i]);  // never onto itself: a self-move empties a string
     }

@@ -108,7 +108,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
            py::arg("acceleration_edges") = std::unordered_set<std::string>{},
            py::arg("exit_of") = std::unordered_map<std::string, std::string>{},
            py::arg("main_lanes") = mw::RoadRules{}.main_lanes, py::arg("arrival_marker") = std::string(),
-           py::arg("ramp_type_id") = std::string(),            py::arg("merged_lc_params") = std::map<std::string, double>{},
+           py::arg("ramp_type_id") = std::string(), py::arg("merged_lc_params") = std::map<std::string, double>{},
            py::arg("lead_range_m"), py::arg("follower_range_m"),
            py::arg("speed_mode_barrier") = mw::SumoFleetConfig{}.speed_mode_barrier,
            py::arg("speed_mode_merge") = mw::SumoFleetConfig{}.speed_mode_merge, py::arg("run_seed") = 1,
@@ -174,7 +174,6 @@ PYBIND11_MODULE(sumo_fleet, m) {
                                py::dict d;
                                d["collisions"] = c.collisions;
                                d["teleports"] = c.teleports;
-                               d["ramp_merges"] = c.ramp_merges;
                                d["arrived"] = c.arrived;
                                d["arrived_end"] = c.arrived_end;
                                d["travel_time_sum_s"] = c.travel_time_sum_s;

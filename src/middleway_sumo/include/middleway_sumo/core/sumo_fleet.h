@@ -72,7 +72,6 @@ struct SumoFleetCost {
 
 struct SumoFleetCounts {
   std::uint64_t collisions = 0, teleports = 0, arrived = 0, arrived_end = 0;
-  std::uint64_t ramp_merges = 0;   // ramp drivers given merged_lc_params
   double travel_time_sum_s = 0.0;  // departed and arrived within the run
   std::uint64_t travel_time_n = 0;
 };
