@@ -187,6 +187,49 @@ class MainLineInflow(unittest.TestCase):
         self.assertGreater(depart_mps, 0.9 * measured_mps)
 
 
+class DemandCounts(unittest.TestCase):
+    """SUMO generates the vehicles the data counted: the main line the top station's count over
+    the window, each on-ramp its derived flow (corridor.derive_ramps) over each interval; no
+    systematic excess. (SUMO's vehsPerHour flows, written before, gave half a vehicle too many
+    per flow: 1804 vehicles in the first 10 min against 1745.)"""
+
+    def test_generated_vehicles_match_the_counts(self):
+        rds = C.load_rds(paths.rds_csv("2024-07-08"))
+        t0, window_s = rds.times_unix[0], 600.0   # 06:00:30, two demand intervals
+        top = max(rds.stations_mm)
+        with tempfile.TemporaryDirectory() as d:
+            network = N.Network(rds, [], MM_HI, MM_LO, t0, t0 + window_s)
+            net = network.write(d, PENETRATION)
+            trips = os.path.join(d, "trips.xml")
+            # every vehicle SUMO made from the flows by the window's end, on the road or waiting
+            subprocess.run(sumo_command(net, 1, window_s, -1) + [
+                "--tripinfo-output", trips, "--tripinfo-output.write-unfinished", "true",
+                "--tripinfo-output.write-undeparted", "true"], check=True, capture_output=True)
+            made = {}
+            for t in ET.parse(trips).getroot().iter("tripinfo"):
+                if t.get("id").startswith("f_"):
+                    origin = t.get("id").split("_")[1]
+                    made[origin] = made.get(origin, 0) + 1
+            streams = {}
+            for f in ET.parse(net.routes_file).getroot().iter("flow"):
+                streams.setdefault(f.get("from"), set()).add(f.get("to"))
+        want = {"m0": sum(rds.volume_veh[(top, t)] for t in rds.times_unix if t0 <= t < t0 + window_s)}
+        for r in network.ramps:
+            if r.kind == "on":
+                want["on%.3f" % r.mm] = sum(q * min(C.DEMAND_INTERVAL_S, window_s - i * C.DEMAND_INTERVAL_S) / 3600.0
+                                            for i, q in enumerate(r.flows_veh_h))
+        print("vehicles made / counted per origin: " + ", ".join(
+            "%s %d/%.1f" % (o, made.get(o, 0), want[o]) for o in sorted(want)))
+        self.assertEqual(set(made), set(want))
+        self.assertGreater(len(want), 5)
+        for o in want:
+            # each stream (one per destination) within half a vehicle of its share
+            self.assertLessEqual(abs(made[o] - want[o]), 0.5 * len(streams[o]) + 1e-9, (o, made[o], want[o]))
+        # no excess overall: the streams' roundings have either sign (the old flows: +5 %)
+        self.assertLess(abs(sum(made.values()) - sum(want.values())), 0.01 * sum(want.values()),
+                        (sum(made.values()), sum(want.values())))
+
+
 class RampDriversMerge(unittest.TestCase):
     @staticmethod
     def _ramp_drivers(duration_s, merged_lc_assertive):

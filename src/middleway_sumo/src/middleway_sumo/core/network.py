@@ -264,11 +264,19 @@ class Network:
         origins += [(r.kind + "%.3f" % r.mm, r.mm, r.flows_veh_h) for r in self.ramps if r.kind == "on"]
         top_speed = C.boundary_speeds(self.rds, top, self.t0, self.t1)
         flows = []
+        # Each stream (origin, destination) gets whole vehicles per interval by cumulative
+        # rounding of its expected count, spaced evenly over the interval (SUMO's "number"): its
+        # count through any interval is within half a vehicle of the data's. SUMO's vehsPerHour
+        # inserts one at the interval's start and then one per period, half a vehicle too many
+        # per flow on average: 5-15 % more than the data on the small ramps' streams.
+        expected = {}   # stream -> (expected vehicles so far, vehicles written so far)
         for oid, omm, q in origins:
             dests = self._destinations(omm)
             for i, qi in enumerate(q):
                 b = i * C.DEMAND_INTERVAL_S
                 e = min((i + 1) * C.DEMAND_INTERVAL_S, self.t1 - self.t0)
+                if e <= b:
+                    continue
                 # The main line: at the top station's measured speed when it is congested, else
                 # at each vehicle's desired speed, on a random lane. Not "max" (as fast as is
                 # safe): with vehicles waiting, each went in at the first safe moment, slowly and
@@ -279,13 +287,15 @@ class Network:
                     lane = "random"
                     speed = "%.2f" % top_speed[i] if top_speed[i] is not None else "desired"
                 for did, share in dests:
-                    vph = qi * share
-                    if vph < 1.0 or e <= b:
-                        continue
-                    flows.append((b, '<flow %s/>' % _attrs(id="f_%s_%s_%d" % (oid, did, i),
-                                                           type="mix" if oid == "m0" else "mix_ramp", begin=b, end=e,
-                                                           **{"from": oid}, to=did, vehsPerHour="%.1f" % vph,
-                                                           departLane=lane, departSpeed=speed)))
+                    so_far, written = expected.get((oid, did), (0.0, 0))
+                    so_far += qi * share * (e - b) / 3600.0
+                    n = int(math.floor(so_far + 0.5)) - written
+                    expected[(oid, did)] = (so_far, written + n)
+                    if n > 0:
+                        flows.append((b, '<flow %s/>' % _attrs(id="f_%s_%s_%d" % (oid, did, i),
+                                                               type="mix" if oid == "m0" else "mix_ramp", begin=b,
+                                                               end=e, **{"from": oid}, to=did, number=n,
+                                                               departLane=lane, departSpeed=speed)))
         flows.sort(key=lambda f: f[0])
         init = self._initial_vehicles() if self.initial_state else []
         path = os.path.join(out_dir, "corridor.rou.xml")
