@@ -268,7 +268,7 @@ class Network:
         # rounding of its expected count, spaced evenly over the interval (SUMO's "number"): its
         # count through any interval is within half a vehicle of the data's. SUMO's vehsPerHour
         # inserts one at the interval's start and then one per period, half a vehicle too many
-        # per flow on average: 5-15 % more than the data on the small ramps' streams.
+        # per flow on average: 2-15 % more than the data per on-ramp (the first 10 min).
         expected = {}   # stream -> (expected vehicles so far, vehicles written so far)
         for oid, omm, q in origins:
             dests = self._destinations(omm)
