@@ -79,6 +79,10 @@ if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
   add_test(NAME ${PROJECT_NAME}_test_speed_field
     COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_speed_field.py)
   set_tests_properties(${PROJECT_NAME}_test_speed_field PROPERTIES TIMEOUT 300)
+  # The capacity drop at the queue head: the fitted time gap, read back from SUMO (test/test_capacity_drop.py).
+  add_test(NAME ${PROJECT_NAME}_test_capacity_drop
+    COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_capacity_drop.py)
+  set_tests_properties(${PROJECT_NAME}_test_capacity_drop PROPERTIES TIMEOUT 300)
   # The road's initial state: every vehicle can stop behind the one ahead (test/test_initial_state.py).
   add_test(NAME ${PROJECT_NAME}_test_initial_state
     COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_initial_state.py)

@@ -34,6 +34,12 @@ std::string toString(double v) {
   return buf;
 }
 
+}  // namespace
+
+std::string baseType(const std::string& type_id) { return type_id.substr(0, type_id.find('@')); }
+
+namespace {
+
 bool startsWithOneOf(const std::string& road, const std::string& first_chars) {
   return !road.empty() && first_chars.find(road[0]) != std::string::npos;
 }
@@ -50,6 +56,8 @@ SumoFleetConfig started(SumoFleetConfig c) {
   check.require(c.ramp_type_id.empty() == c.merged_lc_params.empty(),
                 "ramp_type_id, merged_lc_params: give both or neither");
   for (const auto& [name, value] : c.merged_lc_params) check.finite("merged_lc_params/" + name, value);
+  if (!c.head_edges.empty()) check.range("head_tau_s", c.head_tau_s, 0.1, 10.0);
+  check.require(!c.head_edges.empty() || c.head_tau_s == 0.0, "head_tau_s without head_edges");
   if (!check.ok()) throw std::invalid_argument("SumoFleetRun: " + check.message());
   ms::Fleet{c.fleet};  // the fleet's own checks (the lane geometry is refilled from SUMO below)
   if (g_open.exchange(true)) throw std::runtime_error("SumoFleetRun: a SUMO run is already open in this process");
@@ -63,6 +71,12 @@ SumoFleetConfig started(SumoFleetConfig c) {
       const std::vector<std::string> types = libsumo::VehicleType::getIDList();
       if (std::find(types.begin(), types.end(), c.ramp_type_id) == types.end())
         throw std::invalid_argument("SumoFleetRun: vType '" + c.ramp_type_id + "' is not in the run's routes");
+    }
+    if (!c.head_edges.empty()) {
+      const std::vector<std::string> edges = libsumo::Edge::getIDList();
+      for (const std::string& e : c.head_edges)
+        if (std::find(edges.begin(), edges.end(), e) == edges.end())
+          throw std::invalid_argument("SumoFleetRun: head_edges: edge '" + e + "' is not in the network");
     }
   } catch (...) {
     if (libsumo::Simulation::isLoaded()) libsumo::Simulation::close();
@@ -153,10 +167,11 @@ double SumoFleetRun::advance() {
     vehicles_.erase(it);
   }
   switchMergedRampDrivers();
+  applyHeadTimeGap();
   last_collisions_.clear();
   for (const libsumo::TraCICollision& c : libsumo::Simulation::getCollisions())
-    last_collisions_.push_back({c.collider, c.victim, c.colliderType, c.victimType, c.type, c.lane, c.colliderSpeed,
-                                c.victimSpeed, c.pos});
+    last_collisions_.push_back({c.collider, c.victim, baseType(c.colliderType), baseType(c.victimType), c.type, c.lane,
+                                c.colliderSpeed, c.victimSpeed, c.pos});
   counts_.collisions += last_collisions_.size();
   counts_.teleports += std::uint64_t(libsumo::Simulation::getStartingTeleportNumber());
   cost_.sumo_step_s += c1 - c0;
@@ -183,6 +198,35 @@ void SumoFleetRun::switchMergedRampDrivers() {
     }
   }
   merging_.resize(keep);
+}
+
+void SumoFleetRun::applyHeadTimeGap() {
+  if (config_.head_edges.empty()) return;
+  head_seen_.clear();
+  for (const std::string& edge : config_.head_edges)
+    for (const std::string& vid : libsumo::Edge::getLastStepVehicleIDs(edge)) {
+      const auto v = vehicles_.find(vid);
+      if (v == vehicles_.end() || v->second.controlled) continue;  // the controlled: their laws set v
+      head_seen_.insert(vid);
+      if (at_head_.count(vid)) continue;
+      at_head_[vid] = libsumo::Vehicle::getTau(vid);
+      libsumo::Vehicle::setTau(vid, config_.head_tau_s);
+    }
+  for (auto it = at_head_.begin(); it != at_head_.end();) {
+    if (head_seen_.count(it->first)) {
+      ++it;
+    } else if (!vehicles_.count(it->first)) {
+      it = at_head_.erase(it);  // arrived or removed by a collision
+    } else {
+      const std::string road = libsumo::Vehicle::getRoadID(it->first);
+      if (!road.empty() && road[0] == ':') {
+        ++it;  // on a junction: between two head edges, or just past the last
+      } else {
+        libsumo::Vehicle::setTau(it->first, it->second);
+        it = at_head_.erase(it);
+      }
+    }
+  }
 }
 
 void SumoFleetRun::control(double stamp_s, const std::vector<double>& limits_mps, bool sample, bool keep_states) {

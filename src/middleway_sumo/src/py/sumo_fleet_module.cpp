@@ -61,6 +61,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
                        std::unordered_map<std::string, std::string> exit_of, int main_lanes,
                        std::string arrival_marker, std::string ramp_type_id,
                        std::map<std::string, double> merged_lc_params,
+                       std::vector<std::string> head_edges, double head_tau_s,
                        double lead_range_m, double follower_range_m,
                        int speed_mode_barrier, int speed_mode_merge, int run_seed,
                        std::map<std::string, double> controller_params) {
@@ -87,6 +88,8 @@ PYBIND11_MODULE(sumo_fleet, m) {
              c.arrival_marker = std::move(arrival_marker);
              c.ramp_type_id = std::move(ramp_type_id);
              c.merged_lc_params = std::move(merged_lc_params);
+             c.head_edges = std::move(head_edges);
+             c.head_tau_s = head_tau_s;
              c.lead_range_m = lead_range_m;
              c.follower_range_m = follower_range_m;
              c.speed_mode_barrier = speed_mode_barrier;
@@ -109,6 +112,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
            py::arg("exit_of") = std::unordered_map<std::string, std::string>{},
            py::arg("main_lanes") = mw::RoadRules{}.main_lanes, py::arg("arrival_marker") = std::string(),
            py::arg("ramp_type_id") = std::string(), py::arg("merged_lc_params") = std::map<std::string, double>{},
+           py::arg("head_edges") = std::vector<std::string>{}, py::arg("head_tau_s") = mw::SumoFleetConfig{}.head_tau_s,
            py::arg("lead_range_m"), py::arg("follower_range_m"),
            py::arg("speed_mode_barrier") = mw::SumoFleetConfig{}.speed_mode_barrier,
            py::arg("speed_mode_merge") = mw::SumoFleetConfig{}.speed_mode_merge, py::arg("run_seed") = 1,
@@ -234,15 +238,26 @@ PYBIND11_MODULE(sumo_fleet, m) {
              py::dict d;
              for (const std::string& vid : libsumo::Vehicle::getIDList()) {
                if (vid.rfind(id_prefix, 0) != 0) continue;
-               d[py::str(vid)] = py::make_tuple(libsumo::Vehicle::getTypeID(vid), libsumo::Vehicle::getRoadID(vid),
-                                                libsumo::Vehicle::getLaneIndex(vid),
+               d[py::str(vid)] = py::make_tuple(mw::baseType(libsumo::Vehicle::getTypeID(vid)),
+                                                libsumo::Vehicle::getRoadID(vid), libsumo::Vehicle::getLaneIndex(vid),
                                                 libsumo::Vehicle::getSpeedFactor(vid),
                                                 libsumo::Vehicle::getParameter(vid, "laneChangeModel.lcAssertive"));
              }
              return d;
            },
-           py::arg("id_prefix"), "the vehicles whose id starts with id_prefix: (vType, road, lane index, speed factor, "
+           py::arg("id_prefix"), "the vehicles whose id starts with id_prefix: (vType built from, road, lane index, speed factor, "
            "the lane-change model's lcAssertive)")
+      .def("vehicle_time_gaps",
+           [](const mw::SumoFleetRun&, const std::string& id_prefix) {
+             py::dict d;
+             for (const std::string& vid : libsumo::Vehicle::getIDList()) {
+               if (vid.rfind(id_prefix, 0) != 0) continue;
+               d[py::str(vid)] = py::make_tuple(mw::baseType(libsumo::Vehicle::getTypeID(vid)),
+                                                libsumo::Vehicle::getRoadID(vid), libsumo::Vehicle::getTau(vid));
+             }
+             return d;
+           },
+           py::arg("id_prefix"), "the vehicles whose id starts with id_prefix: (vType built from, road, time gap tau in s)")
       .def("teleports",
            [](const mw::SumoFleetRun&) {
              return py::make_tuple(libsumo::Simulation::getStartingTeleportIDList(),

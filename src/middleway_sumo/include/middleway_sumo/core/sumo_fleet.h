@@ -36,6 +36,10 @@ bool sumoChecksWanted(const RoadRules& rules, const std::string& road, int model
 // zlib.crc32), so a run's noise depends on its seed and the vehicle, not on the order of departure.
 unsigned radarSeed(int run_seed, const std::string& vehicle_id);
 
+// The vType a vehicle was built from: SUMO gives a vehicle whose own parameters were changed
+// (Vehicle::setTau) a type of its own, "<vType>@<vehicle id>".
+std::string baseType(const std::string& type_id);
+
 struct SumoFleetConfig {
   middleway_sim::FleetConfig fleet;       // its lane geometry is read from leftmost_lane
   std::vector<std::string> sumo_args;     // as for the sumo binary (first: the binary)
@@ -51,6 +55,11 @@ struct SumoFleetConfig {
   // SUMO's lane-change model keeps the parameters of the vType it was built with.)
   std::string ramp_type_id;
   std::map<std::string, double> merged_lc_params;
+  // The capacity drop at the window's queue head: a human driver on one of head_edges drives
+  // with the time gap head_tau_s (Vehicle::setTau, IDM's T) and gets its own back once off
+  // them (a junction between two of them keeps it). Empty head_edges: none.
+  std::vector<std::string> head_edges;
+  double head_tau_s = 0.0;
   double lead_range_m = 250.0;            // SUMO's leader search (the ACC's lead range)
   double follower_range_m = 60.0;         // "directly behind"
   int speed_mode_barrier = 0;             // all of SUMO's checks off: the barrier keeps the gap
@@ -149,6 +158,9 @@ class SumoFleetRun {
   };
   std::vector<Merging> merging_;         // ramp drivers not yet off their acceleration lane
   void switchMergedRampDrivers();
+  std::unordered_map<std::string, double> at_head_;  // human drivers at head_tau_s -> their own tau
+  std::unordered_set<std::string> head_seen_;        // scratch: those on a head edge this step
+  void applyHeadTimeGap();
   std::vector<Collision> last_collisions_;
   SumoFleetCost cost_;
   SumoFleetCounts counts_;

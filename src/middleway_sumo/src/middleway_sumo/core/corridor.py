@@ -13,6 +13,7 @@ is max(0, dq) of that interval; an off-ramp takes the share -dq/q_u of the windo
 conserve volume to better than that); the real ramp positions are not in the project's data.
 """
 import csv
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -210,15 +211,16 @@ def boundary_speeds(rds, mm, t0, t1):
 
 @dataclass
 class HumanDriver:
-    """SUMO IDM parameters of the human drivers. tau_s, min_gap_m and delta are fitted to the
-    RDS file (fit_human_driver); accel_mps2 and the lane-change parameters were chosen by the
-    speed field's RMSE (README, "The speed field at p = 0"); the rest are SUMO's or common values."""
-    tau_s: float = 1.2                 # desired time gap T (fitted)
-    min_gap_m: float = 2.5             # standstill gap s0 (fitted)
+    """SUMO IDM parameters of the human drivers. tau_s, min_gap_m and delta are the IDM's common
+    values; head_tau_s, the time gap at the window's queue head, is fitted to the RDS file's
+    queue discharge (human_driver); accel_mps2 and the lane-change parameters were chosen by
+    the speed field's RMSE (README, "The model"); the rest are SUMO's or common values."""
+    tau_s: float = 1.2                 # desired time gap T
+    min_gap_m: float = 2.5             # standstill gap s0
     length_m: float = 4.8
     accel_mps2: float = 2.5            # chosen by RMSE among 1.5 and 2.5 (2024-07-08)
     decel_mps2: float = 3.0
-    delta: float = 4.0                 # IDM acceleration exponent (fitted)
+    delta: float = 4.0                 # IDM acceleration exponent
     speed_factor_mean: float = 1.0     # desired speed = lane speed x speed factor, drawn per vehicle
     speed_factor_dev: float = 0.1
     speed_factor_min: float = 0.75     # the draw's cut-offs
@@ -232,6 +234,9 @@ class HumanDriver:
     # a ramp driver's lcAssertive once off its acceleration lane (chosen by the same RMSE among
     # 1, 2 and 3: README, "Ramp drivers after the merge"); equal to ramp_lc_assertive: no switch
     merged_lc_assertive: float = 3.0
+    # the time gap T of the drivers at the window's queue head (fitted: head_time_gap_s); None:
+    # the head has no lower capacity than the rest of the road
+    head_tau_s: float = None
 
     @property
     def speed_factor(self):
@@ -240,7 +245,6 @@ class HumanDriver:
                                        self.speed_factor_max)
 
 
-FD_MIN_MPS = 10.0   # below: 30 s bins mix standing and moving traffic (stop-and-go), no equilibrium
 DESIRED_SPEED_MPS = 70 * MPS_PER_MPH   # the lane speed x the speed factor's mean (1.0)
 
 
@@ -253,17 +257,6 @@ def idm_spacing_m(v_mps, hd, v0_mps=DESIRED_SPEED_MPS):
 def idm_capacity_veh_s(hd, v0_mps=DESIRED_SPEED_MPS):
     """Largest equilibrium flow per lane (veh/s) over the speeds below v0."""
     return max(v / idm_spacing_m(v, hd, v0_mps) for v in (v0_mps * i / 2000.0 for i in range(1, 2000)))
-
-
-def congested_points(rds):
-    """(speed m/s, spacing per lane m) of every bin with FD_MIN_MPS <= v < CONGESTED_MPH."""
-    out = []
-    for key, v_mph in rds.speed_mph.items():
-        q = rds.volume_veh.get(key)
-        v = v_mph * MPS_PER_MPH
-        if q and q > 0 and FD_MIN_MPS <= v < CONGESTED_MPH * MPS_PER_MPH:
-            out.append((v, v / (q / LANES / 30.0)))
-    return out
 
 
 def window_mean(rds, mm, t0, t1, table):
@@ -305,40 +298,34 @@ def discharge_flow_veh_s(rds, t0, t1, stations):
     return sum(qs) / len(qs)
 
 
-def fit_human_driver(rds, capacity_veh_s):
-    """The human drivers' IDM from the RDS file's fundamental diagram (the rule, written down):
-    (1) s0 and T by least squares of the IDM equilibrium spacing on the congested bins
-    (congested_points; linear in s0 and T for a given delta); (2) delta such that the IDM's
-    equilibrium capacity equals capacity_veh_s (the measured queue discharge flow,
-    discharge_flow_veh_s).
-    (1) depends on delta through the free-speed factor: three rounds of (1)-(2) converge."""
-    pts = congested_points(rds)
-    if len(pts) < 50:
-        raise DataError("RDS file %s: %d congested bins, too few to fit the car-following model" % (rds.path, len(pts)))
-    cap = capacity_veh_s
+HEAD_TAU_MAX_S = 10.0   # the largest time gap the head's fit may give
+
+
+def head_time_gap_s(hd, capacity_veh_s):
+    """The time gap T at which the IDM hd (its s0, delta, length) has the equilibrium capacity
+    capacity_veh_s per lane (bisection: the capacity falls as T grows); None when hd's own T
+    already carries no more than that (no drop to model)."""
+    if not (math.isfinite(capacity_veh_s) and capacity_veh_s > 0.0):
+        raise DataError("queue discharge flow %r veh/s: not a positive number" % capacity_veh_s)
+    if idm_capacity_veh_s(hd) <= capacity_veh_s:
+        return None
+    lo, hi = hd.tau_s, HEAD_TAU_MAX_S
+    if idm_capacity_veh_s(dataclasses.replace(hd, tau_s=hi)) > capacity_veh_s:
+        raise DataError("queue discharge flow %.0f veh/h/lane: below the IDM's capacity at a time gap of %g s"
+                        % (capacity_veh_s * 3600.0, hi))
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        if idm_capacity_veh_s(dataclasses.replace(hd, tau_s=mid)) > capacity_veh_s:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def human_driver(capacity_veh_s):
+    """The human drivers (the rule, written down): the IDM's common values everywhere (HumanDriver's
+    T 1.2 s, s0 2.5 m, delta 4), and at the window's queue head the time gap whose equilibrium
+    capacity is the measured queue discharge capacity_veh_s (discharge_flow_veh_s): the
+    capacity drop where the real queue discharges."""
     hd = HumanDriver()
-    for _ in range(3):
-        # spacing - length = s0 * g + T * v * g, g = 1 / sqrt(1 - (v/v0)^delta)
-        sgg = sgv = svv = sgy = svy = 0.0
-        for v, sp in pts:
-            g = 1.0 / math.sqrt(1.0 - min(0.9999, v / DESIRED_SPEED_MPS) ** hd.delta)
-            y = sp - hd.length_m
-            sgg += g * g
-            sgv += g * v * g
-            svv += (v * g) ** 2
-            sgy += g * y
-            svy += v * g * y
-        det = sgg * svv - sgv * sgv
-        hd.min_gap_m = (svv * sgy - sgv * svy) / det
-        hd.tau_s = (sgg * svy - sgv * sgy) / det
-        if not (0.5 <= hd.min_gap_m <= 40.0 and 0.3 <= hd.tau_s <= 4.0):
-            raise DataError("RDS file %s: fitted IDM s0 = %.2f m, T = %.2f s outside a usable range"
-                            % (rds.path, hd.min_gap_m, hd.tau_s))
-        lo, hi = 1.0, 60.0   # capacity grows with delta: bisection
-        for _ in range(40):
-            hd.delta = 0.5 * (lo + hi)
-            if idm_capacity_veh_s(hd) < cap:
-                lo = hd.delta
-            else:
-                hi = hd.delta
-    return hd
+    return dataclasses.replace(hd, head_tau_s=head_time_gap_s(hd, capacity_veh_s))

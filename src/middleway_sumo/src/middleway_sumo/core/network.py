@@ -57,9 +57,10 @@ class Network:
         self.stations = [mm for mm in rds.stations_mm if mm_lo <= mm <= mm_hi]
         if len(self.stations) < 2:
             raise C.DataError("fewer than 2 RDS stations between MM %.2f and %.2f" % (mm_lo, mm_hi))
-        # human drivers: IDM fitted to the stations' fundamental diagram and the queue discharge
+        # human drivers: the IDM's common values, a capacity drop at the queue head fitted to its discharge
+        self.queue_head = C.queue_head(rds, t0, t1, self.stations)   # (mm upstream, mm downstream) or None
         self.capacity_veh_s = C.discharge_flow_veh_s(rds, t0, t1, self.stations)
-        self.human = human if human is not None else C.fit_human_driver(rds, self.capacity_veh_s)
+        self.human = human if human is not None else C.human_driver(self.capacity_veh_s)
         if human_params:
             self.human = dataclasses.replace(self.human, **human_params)
         self.initial_state = initial_state
@@ -124,6 +125,11 @@ class Network:
                 edges.append('<edge %s/>' % _attrs(id=name, **{"from": name}, to=name + "_dst", numLanes=1,
                                                    speed=RAMP_SPEED_MPS))
             prev, prev_x = name, x
+        # the queue head's main edges (between its two stations): the capacity drop's
+        self.head_edges = []
+        if self.queue_head is not None:
+            xa, xb = self.x(self.queue_head[0]), self.x(self.queue_head[1])
+            self.head_edges = [e for e in self.main_edges if xa - 0.01 <= self.edge_x[e][0] and self.edge_x[e][1] <= xb + 0.01]
         # stations exactly at a ramp node have no edge of their own: the next main edge
         for mm in self.stations:
             if mm not in self.station_edge:

@@ -1,0 +1,129 @@
+"""The capacity drop at the window's queue head (README, "The model"): the human drivers on the
+main edges between the head's two stations drive with the time gap whose IDM equilibrium
+capacity is the measured queue discharge. Expectations from outside the code under test:
+- the fitted time gap against the IDM's equilibrium flow written out here and maximised with
+  scipy (not corridor.idm_capacity_veh_s's grid): at that T the largest flow over the speeds
+  equals the discharge flow;
+- the stretch of the real queue's head on 2024-07-08 06:50 (MM 56.6 -> 54.9): the head is
+  between stations 55.59 (33.4 mph, window mean) and 55.26 (47.3 mph), the data's own speeds;
+- read back from SUMO at 1 Hz during a run: every human driver on a head edge has that time
+  gap, every one elsewhere on the main line the vType's 1.2 s, a controlled vehicle its vType's
+  own (SUMO's default 1 s) wherever it is, and every vehicle keeps its vType."""
+import datetime
+import math
+import os
+import tempfile
+import unittest
+
+from middleway_sumo.core import env
+
+env.setup()
+from middleway_sumo.core import corridor as C  # noqa: E402
+from middleway_sumo.core import network as N  # noqa: E402
+from middleway_sumo.core import simulation as S  # noqa: E402
+from middleway_sumo.core.simulation import RunConfig, run  # noqa: E402
+from middleway_sumo.ros import paths  # noqa: E402
+
+MM_HI, MM_LO = 56.6, 54.9
+V0_MPS = 70 * 0.44704
+
+
+def unix(day, hh, mi):
+    d = datetime.datetime.strptime(day, "%Y-%m-%d").replace(hour=hh, minute=mi)
+    return (d - datetime.datetime(1970, 1, 1)).total_seconds() - C.CDT_OFFSET_S
+
+
+def idm_flow_max_veh_s(tau_s, s0_m=2.5, length_m=4.8, delta=4.0):
+    """max over v in (0, v0) of v / (l + (s0 + v T) / sqrt(1 - (v / v0)^delta))"""
+    from scipy.optimize import minimize_scalar
+    r = minimize_scalar(lambda v: -v / (length_m + (s0_m + v * tau_s) / math.sqrt(1.0 - (v / V0_MPS) ** delta)),
+                        bounds=(0.1, V0_MPS - 1e-6), method="bounded", options={"xatol": 1e-9})
+    return -r.fun
+
+
+class HeadTimeGapFit(unittest.TestCase):
+    def test_the_fitted_time_gap_carries_the_discharge(self):
+        for veh_h in (1400.0, 1640.0, 1900.0):
+            hd = C.human_driver(veh_h / 3600.0)
+            self.assertGreater(hd.head_tau_s, hd.tau_s)
+            self.assertAlmostEqual(idm_flow_max_veh_s(hd.head_tau_s) * 3600.0, veh_h, delta=1.0, msg=veh_h)
+            # the rest of the road: the IDM's common values
+            self.assertEqual((hd.tau_s, hd.min_gap_m, hd.delta), (1.2, 2.5, 4.0))
+
+    def test_no_drop_where_the_road_carries_no_more(self):
+        own = idm_flow_max_veh_s(1.2)   # about 2140 veh/h/lane
+        self.assertIsNone(C.human_driver((own * 3600.0 + 20.0) / 3600.0).head_tau_s)
+
+    def test_bad_discharge_refused(self):
+        for bad in (math.nan, math.inf, 0.0, -0.1):
+            with self.assertRaises(C.DataError, msg=bad):
+                C.human_driver(bad)
+        with self.assertRaises(C.DataError) as cm:   # needs a time gap above 10 s
+            C.human_driver(100.0 / 3600.0)
+        self.assertIn("100 veh/h/lane", str(cm.exception))
+
+
+class HeadTimeGapInTheRun(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rds = C.load_rds(paths.rds_csv("2024-07-08"))
+        t0 = unix("2024-07-08", 6, 50)
+        cls.samples = []   # (vid, vType, road, tau)
+
+        def observe(sim, t_s):
+            if round(t_s * 10) % 10:
+                return
+            for vid, (vtype, road, tau) in sim.vehicle_time_gaps("").items():
+                cls.samples.append((vid, vtype, road, tau))
+
+        with tempfile.TemporaryDirectory() as work:
+            sched = os.path.join(work, "schedule.csv")
+            with open(sched, "w") as f:
+                f.write("time_s,gantry_id,mph\n")
+            cls.row = run(RunConfig(rds=rds.path, gantries=paths.gantries_csv(), schedule=sched, penetration=0.2,
+                                    style="normal", seed=1, work_dir=work, start_unix=t0, duration_s=120.0,
+                                    mm_hi=MM_HI, mm_lo=MM_LO), observer=observe)
+        cls.head, cls.head_edges = cls.row["_head"]
+        cls.hd = cls.row["_human"]
+
+    def test_the_head_is_the_datas(self):
+        self.assertEqual(self.head, (55.59, 55.26))
+        self.assertTrue(self.head_edges)
+        self.assertIsNotNone(self.hd.head_tau_s)
+
+    def test_time_gaps_read_back(self):
+        on_head = [s for s in self.samples if s[2] in self.head_edges]
+        off_head = [s for s in self.samples if s[2].startswith("m") and s[2] not in self.head_edges]
+        human = (N.HUMAN_VTYPE_ID, N.HUMAN_RAMP_VTYPE_ID)
+        print("samples: %d on the head edges, %d elsewhere on the main line" % (len(on_head), len(off_head)))
+        for where, got, want_human in (("head", on_head, self.hd.head_tau_s), ("elsewhere", off_head, self.hd.tau_s)):
+            self.assertGreater(len([s for s in got if s[1] in human]), 100, where)
+            self.assertGreater(len([s for s in got if s[1] == N.CONTROLLED_VTYPE_ID]), 10, where)
+            wrong = [s for s in got if abs(s[3] - (want_human if s[1] in human else 1.0)) > 1e-9]
+            self.assertEqual(wrong[:5], [], "%s: %d samples with the wrong time gap" % (where, len(wrong)))
+        self.assertEqual({s[1] for s in self.samples} - set(human) - {N.CONTROLLED_VTYPE_ID}, set())
+
+
+class HeadEdgesChecked(unittest.TestCase):
+    def test_an_edge_not_in_the_network_is_refused(self):
+        from middleway_sumo.sumo_fleet import Run
+        rds = C.load_rds(paths.rds_csv("2024-07-08"))
+        t0 = unix("2024-07-08", 6, 50)
+        with tempfile.TemporaryDirectory() as work:
+            net = N.Network(rds, C.load_westbound_gantries(paths.gantries_csv()), MM_HI, MM_LO, t0, t0 + 60.0)
+            net.write(work, 0.0)
+            ok = dict(sumo_args=S.sumo_command(net, 1, 60.0, S.TIME_TO_TELEPORT_S),
+                      leftmost_lane="%s_%d" % (net.main_edges[0], C.LANES - 1), drive_mode=0,
+                      set_speed_mps=S.SET_SPEED_MPS, step_s=S.STEP_S, radar_period_s=S.RADAR_PERIOD_S,
+                      min_gap_m=S.MIN_GAP_M, paper_rule_tol_mps=S.PAPER_RULE_TOL_MPS,
+                      hard_brake_mps2=S.HARD_BRAKE_MPS2, headway_min_speed_mps=S.HEADWAY_MIN_SPEED_MPS,
+                      lead_range_m=250.0, follower_range_m=S.FOLLOWER_RANGE_M, head_tau_s=1.7)
+            Run(**dict(ok, head_edges=list(net.head_edges))).close()   # the network's own edges start
+            with self.assertRaises(ValueError) as cm:
+                Run(**dict(ok, head_edges=[net.head_edges[0], "no_such_edge"]))
+            self.assertIn("head_edges: edge 'no_such_edge' is not in the network", str(cm.exception))
+            Run(**dict(ok, head_edges=list(net.head_edges))).close()   # and the failed start left none open
+
+
+if __name__ == "__main__":
+    unittest.main()
