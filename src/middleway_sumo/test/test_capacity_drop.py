@@ -73,7 +73,7 @@ class HeadTimeGapInTheRun(unittest.TestCase):
         def observe(sim, t_s):
             if round(t_s * 10) % 10:
                 return
-            for vid, (vtype, road, tau) in sim.vehicle_time_gaps("").items():
+            for vid, (vtype, road, _, _, _, tau) in sim.vehicle_types("").items():
                 cls.samples.append((vid, vtype, road, tau))
 
         with tempfile.TemporaryDirectory() as work:

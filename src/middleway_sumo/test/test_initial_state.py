@@ -242,7 +242,7 @@ class RampDriversMerge(unittest.TestCase):
         def observe(sim, t_s):
             if round(t_s * 10) % 10:
                 return
-            for vid, (vtype, road, lane, speed_factor, lc_assertive) in sim.vehicle_types("f_on").items():
+            for vid, (vtype, road, lane, speed_factor, lc_assertive, _) in sim.vehicle_types("f_on").items():
                 if vtype == N.CONTROLLED_VTYPE_ID or not road or road.startswith(":"):
                     continue
                 if road.startswith("m"):

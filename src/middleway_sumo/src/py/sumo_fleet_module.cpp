@@ -241,23 +241,13 @@ PYBIND11_MODULE(sumo_fleet, m) {
                d[py::str(vid)] = py::make_tuple(mw::baseType(libsumo::Vehicle::getTypeID(vid)),
                                                 libsumo::Vehicle::getRoadID(vid), libsumo::Vehicle::getLaneIndex(vid),
                                                 libsumo::Vehicle::getSpeedFactor(vid),
-                                                libsumo::Vehicle::getParameter(vid, "laneChangeModel.lcAssertive"));
+                                                libsumo::Vehicle::getParameter(vid, "laneChangeModel.lcAssertive"),
+                                                libsumo::Vehicle::getTau(vid));
              }
              return d;
            },
            py::arg("id_prefix"), "the vehicles whose id starts with id_prefix: (vType built from, road, lane index, speed factor, "
-           "the lane-change model's lcAssertive)")
-      .def("vehicle_time_gaps",
-           [](const mw::SumoFleetRun&, const std::string& id_prefix) {
-             py::dict d;
-             for (const std::string& vid : libsumo::Vehicle::getIDList()) {
-               if (vid.rfind(id_prefix, 0) != 0) continue;
-               d[py::str(vid)] = py::make_tuple(mw::baseType(libsumo::Vehicle::getTypeID(vid)),
-                                                libsumo::Vehicle::getRoadID(vid), libsumo::Vehicle::getTau(vid));
-             }
-             return d;
-           },
-           py::arg("id_prefix"), "the vehicles whose id starts with id_prefix: (vType built from, road, time gap tau in s)")
+           "the lane-change model's lcAssertive, time gap tau in s)")
       .def("teleports",
            [](const mw::SumoFleetRun&) {
              return py::make_tuple(libsumo::Simulation::getStartingTeleportIDList(),
