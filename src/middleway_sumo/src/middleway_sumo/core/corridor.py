@@ -298,7 +298,7 @@ def discharge_flow_veh_s(rds, t0, t1, stations):
     return sum(qs) / len(qs)
 
 
-HEAD_TAU_MAX_S = 10.0   # the largest time gap the head's fit may give
+HEAD_TAU_MAX_S = 10.0   # the largest time gap the head's fit may give (the C++ run refuses above it: sumo_fleet.cpp)
 
 
 def head_time_gap_s(hd, capacity_veh_s):
