@@ -63,9 +63,9 @@ int Fleet::laneOf(double y_m) const {
   return 1 + int(std::lround((config_.leftmost_lane_y_m - y_m) / config_.sim_lane_width_m));
 }
 
-std::vector<Fleet::Command> Fleet::step(double stamp_s, const std::vector<FleetTrafficVehicle>& traffic,
-                                        const std::vector<FleetControlledInput>& controlled,
-                                        const std::vector<double>& limits_mps, bool keep_states) {
+const std::vector<Fleet::Command>& Fleet::step(double stamp_s, const std::vector<FleetTrafficVehicle>& traffic,
+                                               const std::vector<FleetControlledInput>& controlled,
+                                               const std::vector<double>& limits_mps, bool keep_states) {
   if (limits_mps.size() != gantry_x_m_.size())
     throw std::invalid_argument("fleet: " + std::to_string(limits_mps.size()) + " limits for " +
                                 std::to_string(gantry_x_m_.size()) + " gantries");
@@ -85,17 +85,20 @@ std::vector<Fleet::Command> Fleet::step(double stamp_s, const std::vector<FleetT
       k.lane = lane;
       k.lane_change_t_s = stamp_s - config_.step_s;
     }
-    if (t.radar_visible) order_.push_back(i);
+    if (t.radar_visible) order_.push_back({t.x_m, i});
   }
-  std::sort(order_.begin(), order_.end(), [&](int a, int b) { return traffic[a].x_m < traffic[b].x_m; });
+  // Sorted with their x beside them: the comparisons then read no vehicle records (the sort
+  // was a third of this call's instructions), and std::sort's order of equal x is unchanged
+  // (the same comparisons on the same sequence).
+  std::sort(order_.begin(), order_.end(), [](const ByX& a, const ByX& b) { return a.x_m < b.x_m; });
   order_x_.resize(order_.size());
-  for (std::size_t j = 0; j < order_.size(); ++j) order_x_[j] = traffic[order_[j]].x_m;
+  for (std::size_t j = 0; j < order_.size(); ++j) order_x_[j] = order_[j].x_m;
   // Candidates: front bumper within the radar's (or the ACC lead's) range plus the longest
   // vehicle (the model measures to the rear bumper and drops what is out of range).
   const double reach_m = std::max(config_.radar.max_range_m, config_.radar.lead_max_range_m) + max_length_m_;
 
-  std::vector<Command> out;
-  out.reserve(controlled.size());
+  std::vector<Command>& out = out_;
+  out.clear();
   for (const FleetControlledInput& c : controlled) {
     const FleetTrafficVehicle& ego = traffic.at(c.traffic_index);
     if (!isControlled(ego.id)) throw std::invalid_argument("fleet: vehicle is not controlled");
@@ -110,7 +113,7 @@ std::vector<Fleet::Command> Fleet::step(double stamp_s, const std::vector<FleetT
     const auto lo = std::upper_bound(order_x_.begin(), order_x_.end(), ego.x_m);
     const auto hi = std::upper_bound(lo, order_x_.end(), ego.x_m + reach_m);
     for (auto it = lo; it != hi; ++it) {
-      const FleetTrafficVehicle& o = traffic[order_[it - order_x_.begin()]];
+      const FleetTrafficVehicle& o = traffic[order_[it - order_x_.begin()].index];
       if (o.id == ego.id) continue;
       const Known& ok = known_[o.id];
       Vehicle v;

@@ -92,10 +92,13 @@ class Fleet {
     bool driver = false;  // the driver has taken over (driver_reaction_s): speed_mps is the ACC's, unused
   };
   // One step at stamp_s: traffic = every vehicle in the simulator now, controlled = the
-  // controlled ones among them; limits_mps[g] = gantry g's posted limit (NaN: none).
-  std::vector<Command> step(double stamp_s, const std::vector<FleetTrafficVehicle>& traffic,
-                            const std::vector<FleetControlledInput>& controlled,
-                            const std::vector<double>& limits_mps, bool keep_states = false);
+  // controlled ones among them; limits_mps[g] = gantry g's posted limit (NaN: none). The
+  // commands are the fleet's own buffer, valid until the next step: a fresh vector of a few
+  // hundred Commands each step was a large allocation, and glibc's malloc answers one by
+  // consolidating its small free chunks, which cost 1.6 % of a whole-corridor run (perf).
+  const std::vector<Command>& step(double stamp_s, const std::vector<FleetTrafficVehicle>& traffic,
+                                   const std::vector<FleetControlledInput>& controlled,
+                                   const std::vector<double>& limits_mps, bool keep_states = false);
 
   bool isControlled(int id) const;
   const FleetMetrics& metrics() const { return metrics_; }
@@ -123,10 +126,15 @@ class Fleet {
   double max_length_m_ = 0.0;  // of all vehicles added
   FleetMetrics metrics_;
   // scratch, reused
-  std::vector<int> order_;
-  std::vector<double> order_x_;
+  struct ByX {
+    double x_m;
+    int index;  // in the step's traffic
+  };
+  std::vector<ByX> order_;       // the radar-visible vehicles by x
+  std::vector<double> order_x_;  // their x, for the binary searches
   std::vector<Vehicle> view_;
   std::vector<middleway_controller::RadarTrackObservation> tracks_;
+  std::vector<Command> out_;
 };
 
 }  // namespace middleway_sim
