@@ -13,6 +13,8 @@ Expectations from outside the code under test:
   that does not lead onto it, stopped dead at the lane's end and was hit at t = 2.7 s.
 - a vehicle that starts on the edge before its off-ramp starts in a lane leading onto it
   (the network file's connections);
+- each route the demand names is the one SUMO's own router (duarouter) finds between its
+  first and last edge;
 - the main-line inflow gets onto the road as the top station measured it: in the file's
   first 10 min (free flow at MM 70.09) SUMO inserts nearly as many vehicles at the top as the
   station counted, without long waits, and at about the speed the station measured; the
@@ -38,7 +40,17 @@ env.setup()
 from middleway_sumo.core import corridor as C  # noqa: E402
 from middleway_sumo.core import network as N  # noqa: E402
 from middleway_sumo.core.simulation import RunConfig, run, sumo_command  # noqa: E402
+
 from middleway_sumo.ros import paths  # noqa: E402
+from middleway_sumo.core.env import sumo_binary  # noqa: E402
+
+
+def demand(routes_file, tag):
+    """The elements tag ("vehicle", "flow") of a written demand file, each as (attributes,
+    origin edge, destination edge) of the named route it takes."""
+    root = ET.parse(routes_file).getroot()
+    edges = {r.get("id"): r.get("edges").split() for r in root.iter("route")}
+    return [(el.attrib, edges[el.get("route")][0], edges[el.get("route")][-1]) for el in root.iter(tag)]
 
 MM_HI, MM_LO = 70.1, 53.3
 PENETRATION = 0.1
@@ -90,14 +102,13 @@ class InitialState(unittest.TestCase):
             x += lane_len["%s_%d" % (eid, C.LANES - 1)]   # the leftmost lane runs along every main edge
         lowest_desired = min(net.human.speed_factor_min, N.CONTROLLED_SPEED_FACTOR) * N.LANE_SPEED_MPS
         lanes = {}
-        for trip in ET.parse(net.routes_file).getroot().iter("trip"):
-            if not trip.get("id").startswith("i_"):
+        for veh, eid, _ in demand(net.routes_file, "vehicle"):
+            if not veh.get("id").startswith("i_"):
                 continue
-            eid = trip.get("from")
             lane0 = 1 if len([k for k in lane_len if k.startswith(eid + "_")]) == C.LANES + 1 else 0
-            main_lane = int(trip.get("departLane")) - lane0
-            sp = trip.get("departSpeed")
-            lanes.setdefault(main_lane, []).append((edge_start[eid] + float(trip.get("departPos")),
+            main_lane = int(veh.get("departLane")) - lane0
+            sp = veh.get("departSpeed")
+            lanes.setdefault(main_lane, []).append((edge_start[eid] + float(veh.get("departPos")),
                                                     None if sp == "desired" else float(sp)))
         self.assertEqual(sorted(lanes), list(range(C.LANES)))
         checked, faster_than_ahead = 0, 0
@@ -118,6 +129,27 @@ class InitialState(unittest.TestCase):
         self.assertGreater(checked, 500)
         self.assertGreater(faster_than_ahead, 0)
 
+    def test_each_named_route_is_the_one_sumos_router_finds(self):
+        # SUMO's own router (duarouter) on a trip per named route, from its first edge to its
+        # last: the same edges (network.route_edges walks the corridor by its own tables)
+        root = ET.parse(self.net.routes_file).getroot()
+        named = {r.get("id"): r.get("edges").split() for r in root.iter("route")}
+        self.assertGreater(len(named), 50)
+        with tempfile.TemporaryDirectory() as d:
+            trips, routed = os.path.join(d, "trips.xml"), os.path.join(d, "routed.xml")
+            with open(trips, "w") as f:
+                f.write("<routes>\n" + "".join('  <trip id="%s" depart="0" from="%s" to="%s"/>\n' % (rid, e[0], e[-1])
+                                                for rid, e in sorted(named.items())) + "</routes>\n")
+            subprocess.run([sumo_binary("duarouter"), "-n", self.net.net_file, "-r", trips, "-o", routed,
+                            "--no-warnings", "true", "--no-step-log", "true"], check=True, capture_output=True)
+            found = {v.get("id"): v.find("route").get("edges").split()
+                     for v in ET.parse(routed).getroot().iter("vehicle")}
+        self.assertEqual(found, named)
+        # every vehicle and flow takes a named route
+        for tag in ("vehicle", "flow"):
+            for el in root.iter(tag):
+                self.assertIn(el.get("route"), named, el.attrib)
+
     def test_a_vehicle_leaving_at_the_next_exit_starts_in_a_lane_that_leads_onto_it(self):
         # from the network file's connections: the lanes of each main edge that lead straight
         # onto an off-ramp; a vehicle in another lane of that edge could not reach the exit
@@ -129,10 +161,10 @@ class InitialState(unittest.TestCase):
                 onto.setdefault((c.get("from"), c.get("to")), set()).add(c.get("fromLane"))
         self.assertGreater(len(onto), 5)
         leaving_here = 0
-        for trip in ET.parse(self.net.routes_file).getroot().iter("trip"):
-            lanes = onto.get((trip.get("from"), trip.get("to")))
-            if trip.get("id").startswith("i_") and lanes is not None:
-                self.assertIn(trip.get("departLane"), lanes, trip.attrib)
+        for veh, origin, destination in demand(self.net.routes_file, "vehicle"):
+            lanes = onto.get((origin, destination))
+            if veh.get("id").startswith("i_") and lanes is not None:
+                self.assertIn(veh.get("departLane"), lanes, veh)
                 leaving_here += 1
         self.assertGreater(leaving_here, 0)
 
@@ -211,8 +243,8 @@ class DemandCounts(unittest.TestCase):
                     origin = t.get("id").split("_")[1]
                     made[origin] = made.get(origin, 0) + 1
             streams = {}
-            for f in ET.parse(net.routes_file).getroot().iter("flow"):
-                streams.setdefault(f.get("from"), set()).add(f.get("to"))
+            for _, origin, destination in demand(net.routes_file, "flow"):
+                streams.setdefault(origin, set()).add(destination)
         want = {"m0": sum(rds.volume_veh[(top, t)] for t in rds.times_unix if t0 <= t < t0 + window_s)}
         for r in network.ramps:
             if r.kind == "on":

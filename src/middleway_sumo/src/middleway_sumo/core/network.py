@@ -84,6 +84,7 @@ class Network:
         self.edge_x = {}   # main edge -> (x start, x end, first main lane)
         self.exit_edge = {}   # main edge ending at an off-ramp -> that off-ramp's edge id
         self.exit_mm = {}     # ... -> that off-ramp's mile marker
+        self.onto_edge = {}   # on-ramp's edge id -> the main edge it merges onto
         prev, prev_x = None, None
         k = 0
         for j, (name, mm) in enumerate(points):
@@ -118,6 +119,7 @@ class Network:
                 edges.append('<edge %s/>' % _attrs(id=eid, **{"from": name}, to=name + "_acc", numLanes=C.LANES + 1,
                                                    speed="%.3f" % LANE_SPEED_MPS))
                 self.main_edges.append(eid)
+                self.onto_edge[name] = eid
                 self.edge_x[eid] = (x, x + acc_m, 1)   # lane 0 is the acceleration lane
                 prev, prev_x = name + "_acc", x + acc_m
                 continue
@@ -149,6 +151,25 @@ class Network:
         self.routes_file = self._write_demand(out_dir, penetration)
         self.add_file = self._write_additional(out_dir)
         return self
+
+    def route_edges(self, origin, destination):
+        """The edges from origin (a main edge or an on-ramp) to destination (an off-ramp or the
+        last main edge). The corridor has one path between them; the demand names it, so SUMO
+        gives its vehicles no routing device (a trip's from/to would: 5 % of SUMO's instructions
+        on the whole corridor, README "Cost", for a route it cannot choose)."""
+        edges = [origin] if origin in self.onto_edge else []
+        first = self.onto_edge.get(origin, origin)
+        for e in self.main_edges[self.main_edges.index(first):]:
+            edges.append(e)
+            if e == destination:
+                return edges
+            if self.exit_edge.get(e) == destination:
+                return edges + [destination]
+        raise ValueError("no path from %s to %s" % (origin, destination))
+
+    def _route_id(self, origin, destination):
+        self._routes.setdefault((origin, destination), "r_%s_%s" % (origin, destination))
+        return self._routes[(origin, destination)]
 
     def _destinations(self, from_mm):
         """(destination edge, share) of a vehicle entering the main line at from_mm: each
@@ -256,15 +277,17 @@ class Network:
                             else "%.2f" % (math.floor(100.0 * min(v, lowest_desired_mps)) / 100.0))
             # insertionChecks none: placed exactly as measured (SUMO would otherwise hold back
             # the vehicles closer than its own model's safe gap and insert them later).
-            out.append('<trip %s/>' % _attrs(id="i_%d_%s_%d" % (k, did, n), type="mix", depart="0.00",
-                                             **{"from": eid}, to=did, departPos="%.1f" % pos,
-                                             departLane=ln, departSpeed=depart_speed, insertionChecks="none"))
+            out.append('<vehicle %s/>' % _attrs(id="i_%d_%s_%d" % (k, did, n), type="mix", depart="0.00",
+                                                route=self._route_id(eid, did), departPos="%.1f" % pos,
+                                                departLane=ln, departSpeed=depart_speed, insertionChecks="none"))
         return out
 
     def _write_demand(self, out_dir, penetration):
         """The vehicles on the road at the start, then flows per origin and destination and
         5 min interval (corridor module's ramp rule). The main-line inflow enters at the top
-        station's measured speed of the interval when that is congested (corridor.boundary_speeds)."""
+        station's measured speed of the interval when that is congested (corridor.boundary_speeds).
+        Each (origin, destination) is one named route (route_edges)."""
+        self._routes = {}   # (origin, destination) -> route id
         top = max(self.stations)
         origins = [("m0", self.mm_hi + 1.0, self.station_flows[top])]
         origins += [(r.kind + "%.3f" % r.mm, r.mm, r.flows_veh_h) for r in self.ramps if r.kind == "on"]
@@ -300,13 +323,16 @@ class Network:
                     if n > 0:
                         flows.append((b, '<flow %s/>' % _attrs(id="f_%s_%s_%d" % (oid, did, i),
                                                                type="mix" if oid == "m0" else "mix_ramp", begin=b,
-                                                               end=e, **{"from": oid}, to=did, number=n,
+                                                               end=e, route=self._route_id(oid, did), number=n,
                                                                departLane=lane, departSpeed=speed)))
         flows.sort(key=lambda f: f[0])
         init = self._initial_vehicles() if self.initial_state else []
+        routes = ['<route %s/>' % _attrs(id=rid, edges=" ".join(self.route_edges(o, d)))
+                  for (o, d), rid in sorted(self._routes.items())]
         path = os.path.join(out_dir, "corridor.rou.xml")
         with open(path, "w") as f:
-            f.write("<routes>\n  " + "\n  ".join(self._vtypes(penetration) + init + [x for _, x in flows]) + "\n</routes>\n")
+            f.write("<routes>\n  " + "\n  ".join(self._vtypes(penetration) + routes + init + [x for _, x in flows])
+                    + "\n</routes>\n")
         return path
 
     def _write_additional(self, out_dir):

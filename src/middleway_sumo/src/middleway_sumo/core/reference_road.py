@@ -4,7 +4,7 @@
 be set beside a reference measured on the same machine under the same load.
 
 The road as the issue describes it: one straight edge, no ramps or junctions, SUMO's default
-vehicle type (Krauss), one flow inserted at the upstream end. The issue gives no inflow; ours
+vehicle type (Krauss), one flow inserted at the upstream end on a named route. The issue gives no inflow; ours
 is chosen so that the road holds about 2,400 vehicles at its fullest, and the run reports
 what it held. It runs in the `sumo` binary, the same simulation code that libsumo links, and
 its CPU time is the child process's."""
@@ -29,7 +29,9 @@ def write(out_dir, netconvert, duration_s):
         f.write('<edges><edge id="road" from="up" to="down" numLanes="%d" speed="%.2f"/></edges>\n' % (
             LANES, SPEED_LIMIT_MPS))
     with open(rou, "w") as f:
-        f.write('<routes><flow id="f" begin="0" end="%g" vehsPerHour="%d" from="road" to="road" '
+        # a named route, as the corridor's demand (network.route_edges): from/to would give
+        # every vehicle a routing device, 1.8 % of this road's instructions (README "Cost")
+        f.write('<routes><route id="r" edges="road"/><flow id="f" begin="0" end="%g" vehsPerHour="%d" route="r" '
                 'departLane="best" departSpeed="max"/></routes>\n' % (duration_s, INFLOW_VEH_PER_H))
     r = subprocess.run([netconvert, "-n", nod, "-e", edg, "-o", net, "--no-warnings", "true"],
                        capture_output=True, text=True)
