@@ -87,4 +87,8 @@ if(CATKIN_ENABLE_TESTING AND NOT MW_SANITIZE)
   add_test(NAME ${PROJECT_NAME}_test_initial_state
     COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_initial_state.py)
   set_tests_properties(${PROJECT_NAME}_test_initial_state PROPERTIES TIMEOUT 300)
+  # How the run reads SUMO leaves the controlled vehicles' run unchanged (test/test_run_reading.py).
+  add_test(NAME ${PROJECT_NAME}_test_run_reading
+    COMMAND ${CATKIN_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_run_reading.py)
+  set_tests_properties(${PROJECT_NAME}_test_run_reading PROPERTIES TIMEOUT 300)
 endif()

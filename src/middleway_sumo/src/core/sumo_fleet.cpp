@@ -110,7 +110,15 @@ unsigned radarSeed(int run_seed, const std::string& vehicle_id) {
 }
 
 SumoFleetRun::SumoFleetRun(SumoFleetConfig config)
-    : config_(started(std::move(config))), fleet_(fleetOrClose(config_)) {}
+    : config_(started(std::move(config))), fleet_(fleetOrClose(config_)) {
+  try {
+    for (const std::string& e : libsumo::Edge::getIDList())
+      if (!startsWithOneOf(e, config_.visible_roads)) hidden_edges_.push_back(e);
+  } catch (...) {
+    close();  // no destructor runs for a constructor that throws
+    throw;
+  }
+}
 
 SumoFleetRun::~SumoFleetRun() {
   try {
@@ -239,21 +247,36 @@ void SumoFleetRun::control(double stamp_s, const std::vector<double>& limits_mps
   sample_x_.clear();
   sample_v_.clear();
   controlled_out_.clear();
-  // The departed vehicles, each on the road unless teleporting (its road then reads ""): the
-  // vehicles Vehicle::getIDList would give, in its order.
+  // Every vehicle's road is read on sample steps (the sample keeps the main line's), otherwise
+  // only the controlled vehicles' (their speed mode depends on it). A vehicle the radar cannot
+  // see is then one on a hidden edge (the ramps), from the edges' own vehicle lists: one getter
+  // fewer per vehicle, a third of libsumo's lookups of a vehicle by its id.
+  if (!sample) {
+    ++hidden_step_;
+    for (const std::string& e : hidden_edges_)
+      for (const std::string& vid : libsumo::Edge::getLastStepVehicleIDs(e)) {
+        const auto v = vehicles_.find(vid);
+        if (v != vehicles_.end()) v->second.hidden_step = hidden_step_;
+      }
+  }
+  // The departed vehicles, each on the road unless teleporting (its road then reads "" and its
+  // position libsumo's invalid value: both getters test the same isVisible): the vehicles
+  // Vehicle::getIDList would give, in its order.
   for (const auto& [vid, veh] : vehicles_) {
-    std::string road = libsumo::Vehicle::getRoadID(vid);
-    if (road.empty()) continue;
+    const bool read_road = sample || veh.controlled;
+    std::string road = read_road ? libsumo::Vehicle::getRoadID(vid) : std::string();
+    if (read_road && road.empty()) continue;
     const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(vid);
+    if (!read_road && p.x == libsumo::INVALID_DOUBLE_VALUE) continue;
     ms::FleetTrafficVehicle t;
     t.id = veh.id;
     t.x_m = p.x;
     t.y_m = p.y;
     t.speed_mps = libsumo::Vehicle::getSpeed(vid);
     t.accel_mps2 = std::nan("");  // read below where the fleet uses it: a controlled vehicle's follower
-    roads_.push_back(std::move(road));
+    roads_.push_back(std::move(road));  // "": not read this step
     const std::string& road_now = roads_.back();
-    t.radar_visible = startsWithOneOf(road_now, config_.visible_roads);
+    t.radar_visible = read_road ? startsWithOneOf(road_now, config_.visible_roads) : veh.hidden_step != hidden_step_;
     if (sample && startsWithOneOf(road_now, config_.sampled_roads)) {
       sample_x_.push_back(t.x_m);
       sample_v_.push_back(t.speed_mps);
@@ -288,10 +311,10 @@ void SumoFleetRun::control(double stamp_s, const std::vector<double>& limits_mps
     }
   }
   const double c2 = cpuNow();
-  commands_ = fleet_.step(stamp_s, traffic_, inputs_, limits_mps, keep_states);
+  const std::vector<ms::Fleet::Command>& commands = fleet_.step(stamp_s, traffic_, inputs_, limits_mps, keep_states);
   const double c3 = cpuNow();
   std::unordered_set<int> checks;
-  for (const ms::Fleet::Command& c : commands_) {
+  for (const ms::Fleet::Command& c : commands) {
     const int ti = traffic_of_id_[std::size_t(c.id)];
     const std::string& vid = names_[std::size_t(c.id)];
     libsumo::Vehicle::setSpeed(vid, c.driver ? -1.0 : c.speed_mps);  // -1: SUMO's own driver model

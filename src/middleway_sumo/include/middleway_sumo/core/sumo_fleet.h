@@ -105,7 +105,7 @@ class SumoFleetRun {
   struct Controlled {
     int id;
     double x_m, speed_mps;  // now
-    const middleway_sim::Fleet::Command* command;
+    const middleway_sim::Fleet::Command* command;  // the fleet's, valid until the next control()
   };
   // The step's control: every vehicle's state, the controlled vehicles' neighbours, the fleet
   // step at stamp_s with limits_mps (per gantry, NaN: none), the commands (the driver's
@@ -134,6 +134,7 @@ class SumoFleetRun {
     bool controlled;
     std::string destination;  // the route's last edge (controlled only)
     double depart_s;
+    std::uint64_t hidden_step = 0;  // the last control step that found it on a hidden edge
   };
   SumoFleetConfig config_;
   middleway_sim::Fleet fleet_;
@@ -148,8 +149,9 @@ class SumoFleetRun {
   std::vector<middleway_sim::FleetTrafficVehicle> traffic_;
   std::vector<middleway_sim::FleetControlledInput> inputs_;
   std::vector<int> traffic_of_id_;  // fleet id -> index in traffic_, -1 when absent
-  std::vector<std::string> roads_;  // by traffic index
-  std::vector<middleway_sim::Fleet::Command> commands_;
+  std::vector<std::string> roads_;  // by traffic index ("": not read this step)
+  std::vector<std::string> hidden_edges_;  // the roads the radar does not see (not visible_roads)
+  std::uint64_t hidden_step_ = 0;
   std::vector<Controlled> controlled_out_;
   std::vector<double> sample_x_, sample_v_;
   std::unordered_set<int> sumo_checks_;  // fleet ids in speed mode merge
