@@ -87,9 +87,8 @@ const std::vector<Fleet::Command>& Fleet::step(double stamp_s, const std::vector
     }
     if (t.radar_visible) order_.push_back({t.x_m, i});
   }
-  // Sorted with their x beside them: the comparisons then read no vehicle records (the sort
-  // was a third of this call's instructions), and std::sort's order of equal x is unchanged
-  // (the same comparisons on the same sequence).
+  // Sorted with their x beside them, so the comparisons read no vehicle records; std::sort
+  // makes the same comparisons on the same sequence, so equal x keep their order.
   std::sort(order_.begin(), order_.end(), [](const ByX& a, const ByX& b) { return a.x_m < b.x_m; });
   order_x_.resize(order_.size());
   for (std::size_t j = 0; j < order_.size(); ++j) order_x_[j] = order_[j].x_m;
