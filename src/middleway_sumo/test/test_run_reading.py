@@ -5,9 +5,8 @@ other steps it reads only the controlled vehicles' roads and the radar's hidden 
 those on the ramps' edges, from the edges' own vehicle lists (README "Cost"). The expectation
 comes from the first rule, the road as SUMO names it: a run that takes the sample on every step
 (so the first rule decides on every step) gives the same commands, modes and controlled-vehicle
-metrics, exactly, as one that samples at 1 Hz. MM 58.5 -> 54.5 from 06:50 at p = 0.5: two
-on-ramps and two off-ramps with controlled vehicles beside them."""
-import datetime
+metrics, exactly, as one that samples at 1 Hz. MM 58.5 -> 54.5 from 06:50 at p = 0.5: three
+off-ramps (57.88, 57.52, 56.755) and three on-ramps (56.265, 55.8, 55.14)."""
 import os
 import tempfile
 import unittest
@@ -16,6 +15,7 @@ from unittest import mock
 from middleway_sumo.core import env
 
 env.setup()
+from middleway_sumo.core import args  # noqa: E402
 from middleway_sumo.core import corridor as C  # noqa: E402
 from middleway_sumo.core import simulation as S  # noqa: E402
 from middleway_sumo.ros import paths  # noqa: E402
@@ -31,11 +31,6 @@ CONTROLLED_COLUMNS = ["controlled_vehicle_s", "share_mode_normal", "share_mode_v
                       "driver_share", "radar_lead_share", "hard_brakes_behind_controlled"]
 
 
-def unix(day, hh, mi):
-    d = datetime.datetime.strptime(day, "%Y-%m-%d").replace(hour=hh, minute=mi)
-    return (d - datetime.datetime(1970, 1, 1)).total_seconds() - C.CDT_OFFSET_S
-
-
 def controlled_run(sample_period_s):
     """The row and every controlled vehicle-step (id, t, v, command u, mode) of the window."""
     steps = []
@@ -43,13 +38,15 @@ def controlled_run(sample_period_s):
     def trace(vid, t_s, x_m, v_mps, st):
         steps.append((vid, round(t_s, 3), v_mps, st.u_mps2, int(st.mode)))
 
+    rds = C.load_rds(paths.rds_csv("2024-07-08"))
+    t0, _ = args.window(rds, "06:50", DURATION_S)   # the tools' own reading of a local time
     with tempfile.TemporaryDirectory() as work, mock.patch.object(S, "SAMPLE_PERIOD_S", sample_period_s):
         sched = os.path.join(work, "schedule.csv")
         with open(sched, "w") as f:
             f.write("time_s,gantry_id,mph\n")
-        row = S.run(S.RunConfig(rds=paths.rds_csv("2024-07-08"), gantries=paths.gantries_csv(), schedule=sched,
+        row = S.run(S.RunConfig(rds=rds.path, gantries=paths.gantries_csv(), schedule=sched,
                                 penetration=0.5, style="normal", seed=1, work_dir=work,
-                                start_unix=unix("2024-07-08", 6, 50), duration_s=DURATION_S, mm_hi=MM_HI,
+                                start_unix=t0, duration_s=DURATION_S, mm_hi=MM_HI,
                                 mm_lo=MM_LO), trace=trace)
     return row, steps
 
