@@ -15,7 +15,7 @@ trap 'rm -rf "$work"' EXIT
 env -i HOME="$work" PATH=/usr/sbin:/usr/bin:/sbin:/bin LANG=C.UTF-8 ROS_HOSTNAME=localhost \
   ROS_HOME="$work/ros" ROS_LOG_DIR="$work/log" MW_INSTALL_DIR="$install_dir" \
   bash -c 'source "$MW_INSTALL_DIR/setup.bash" && cd / && exec /usr/bin/python3 -' <<'PY'
-import os, signal, socket, subprocess, sys, time
+import os, signal, subprocess, sys, time
 
 install = os.environ["MW_INSTALL_DIR"]
 failures = []
@@ -35,8 +35,8 @@ if r.returncode != 0 or not r.stdout.startswith(install + "/"):
 if failures:
     print("\n".join(failures)); sys.exit(1)
 
-with socket.socket() as s:
-    s.bind(("127.0.0.1", 0)); port = s.getsockname()[1]
+from middleway_common.ports import free_port  # outside the ephemeral range (see ports.py)
+port = free_port()
 env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
 proc = subprocess.Popen(["roslaunch", "-p", str(port), "--no-summary", launch, "bus:=sim", "read_only:=true",
                          "output:=log"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,

@@ -61,7 +61,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(middleway_common_test_param_check gtest_main)
   if(NOT MW_SANITIZE)
     add_test(NAME middleway_common_test_python
-      COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_defaults_check.py)
+      COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/test_defaults_check.py
+        ${PROJECT_SOURCE_DIR}/test/test_ports.py)
     set_tests_properties(middleway_common_test_python PROPERTIES
       ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/src")
     # The nodelet node function and the parameter reader, end to end (test-only nodelet).

@@ -9,7 +9,7 @@ root="$(cd "$here/../../.." && pwd)"
 source "$root/scripts/env.sh"
 bin="$root/devel/lib/can_to_ros"
 results="$root/build/socketcan_bench_results.jsonl"
-port=$(( 20000 + RANDOM % 20000 ))
+port=$(PYTHONPATH="$root/src/middleway_common/src" /usr/bin/python3 -m middleway_common.ports)  # outside the ephemeral range
 export ROS_MASTER_URI=http://localhost:$port
 roscore -p "$port" > "$root/build/socketcan_publish_bench_roscore.log" 2>&1 &
 core=$!

@@ -2,19 +2,14 @@
 value is bad (NaN, infinite, out of range, wrong type), warns about an unknown parameter, and
 starts (exit 0) with good values. Runs its own rosmaster on a free port."""
 import os
-import socket
 import subprocess
 import time
 
 import pytest
 
+from middleway_common.ports import free_port
+
 NODE = os.environ["MW_PARAM_PROBE_NODE"]
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 @pytest.fixture(scope="module")

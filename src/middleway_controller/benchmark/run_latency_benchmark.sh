@@ -9,7 +9,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 source "$here/../../../scripts/env.sh"
 set +u; source "$MW_DEVEL_DIR/setup.bash"; set -u
 duration="${1:-30}"
-port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("localhost",0)); print(s.getsockname()[1])')
+port=$(/usr/bin/python3 -m middleway_common.ports)  # outside the ephemeral range (see ports.py)
 export ROS_MASTER_URI="http://localhost:$port"
 log_dir="$(mktemp -d)"
 roscore -p "$port" > "$log_dir/roscore.log" 2>&1 &

@@ -22,7 +22,7 @@ trap cleanup EXIT
 fail() { echo "rviz_xvfb_check: FAIL: $*" >&2; for f in "$work"/*.log; do echo "--- $f" >&2; tail -30 "$f" >&2; done; exit 1; }
 
 export ROS_HOME="$work/ros" ROS_LOG_DIR="$work/ros_log" ROS_HOSTNAME=localhost
-port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+port=$(/usr/bin/python3 -m middleway_common.ports)  # outside the ephemeral range (see ports.py)
 export ROS_MASTER_URI="http://localhost:$port"
 
 # A free display: Xvfb picks it and writes its number to fd 3.

@@ -13,10 +13,11 @@ Each case runs in its own private namespace (/refusal/<name>), so cases can run 
 import concurrent.futures
 import contextlib
 import os
-import socket
 import subprocess
 import threading
 import time
+
+from middleway_common.ports import free_port
 
 NAN, INF = float("nan"), float("inf")
 
@@ -30,12 +31,6 @@ def bad_values(negative, out_of_range):
 def cases(table):
     """(param, value) for every parameter of {param: (negative, out_of_range)}."""
     return [(param, v) for param, (neg, oor) in table.items() for v in bad_values(neg, oor)]
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 @contextlib.contextmanager
