@@ -55,15 +55,22 @@ if(NOT MW_SANITIZE)
   set_target_properties(${PROJECT_NAME}_py PROPERTIES OUTPUT_NAME sumo_fleet PREFIX ""
     SUFFIX ".${Python3_SOABI}${CMAKE_SHARED_MODULE_SUFFIX}" CXX_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
-  # Installed, both find libsumocpp in the venv (the install space's setup.bash puts only its
+  # The issue's SUMO-alone reference road, stepped in turns with the corridor by the benchmark
+  # (core/reference_road.py): libsumo alone, no fleet.
+  add_executable(reference_road_stepper src/tools/reference_road_stepper.cpp)
+  target_link_libraries(reference_road_stepper PRIVATE SUMO::libsumocpp)
+  target_compile_options(reference_road_stepper PRIVATE -Wall -Wextra)
+  # Installed, all three find libsumocpp in the venv (the install space's setup.bash puts only its
   # own lib folder on the library path).
   get_target_property(mw_sumocpp SUMO::libsumocpp IMPORTED_LOCATION_RELEASE)
   get_filename_component(mw_sumocpp_dir "${mw_sumocpp}" DIRECTORY)
-  set_target_properties(${PROJECT_NAME}_core ${PROJECT_NAME}_py PROPERTIES INSTALL_RPATH "${mw_sumocpp_dir}")
+  set_target_properties(${PROJECT_NAME}_core ${PROJECT_NAME}_py reference_road_stepper PROPERTIES
+    INSTALL_RPATH "${mw_sumocpp_dir}")
   install(TARGETS ${PROJECT_NAME}_core
           ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
           LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
   install(TARGETS ${PROJECT_NAME}_py LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+  install(TARGETS reference_road_stepper RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
 catkin_install_python(PROGRAMS tools/study tools/station_fit tools/benchmark tools/plot_study tools/string_scenario tools/collisions

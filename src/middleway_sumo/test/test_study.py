@@ -598,14 +598,20 @@ class PlotSeries(unittest.TestCase):
 class ReferenceRoad(unittest.TestCase):
     """The benchmark's reference (core/reference_road.py) is the road the issue describes: one
     26.5 km edge of 4 lanes, and SUMO inserts its flow as given (in 60 s at 7650/h: 127.5
-    vehicles, none of which can leave a 26.5 km road yet)."""
+    vehicles, none of which can leave a 26.5 km road yet). Its stepper counts the vehicles as
+    SUMO's own summary output does, and stepping it in turns gives the run it gives at once."""
+
+    def setUp(self):
+        from middleway_sumo.core import env
+        from middleway_sumo.ros import paths
+        env.setup()
+        self.stepper, self.netconvert = paths.reference_road_stepper(), env.sumo_binary("netconvert")
 
     def test_the_issues_road_and_its_flow(self):
         import xml.etree.ElementTree as ET
-        from middleway_sumo.core import env, reference_road as R
-        env.setup()
+        from middleway_sumo.core import reference_road as R
         with tempfile.TemporaryDirectory() as d:
-            got = R.run(env.sumo_binary("sumo"), env.sumo_binary("netconvert"), d, 60.0, 0.1)
+            got = R.run(self.stepper, self.netconvert, d, 60.0, 0.1)
             edges = [e for e in ET.parse(os.path.join(d, "ref.net.xml")).getroot().iter("edge")
                      if e.get("function") != "internal"]
         self.assertEqual([e.get("id") for e in edges], ["road"])
@@ -614,5 +620,43 @@ class ReferenceRoad(unittest.TestCase):
         for lane in lanes:
             self.assertAlmostEqual(float(lane.get("length")), 26500.0, delta=1.0)
         self.assertEqual(got["steps"], 600)
+        self.assertAlmostEqual(got["time_s"], 60.0, places=6)
         self.assertLessEqual(abs(got["peak_vehicles"] - 7650 * 60 / 3600.0), 1.0, got)
         self.assertGreater(got["cpu_s"], 0.0)
+
+    def test_vehicles_counted_as_sumos_summary_counts_them(self):
+        # on a 2 km road, where vehicles leave from the 70th second on
+        import xml.etree.ElementTree as ET
+        from middleway_sumo.core import env, reference_road as R
+        with tempfile.TemporaryDirectory() as d:
+            got = R.run(self.stepper, self.netconvert, d, 150.0, 0.1, length_m=2000.0)
+            summary = os.path.join(d, "summary.xml")
+            r = subprocess.run([env.sumo_binary("sumo"), "-n", os.path.join(d, "ref.net.xml"),
+                                "-r", os.path.join(d, "ref.rou.xml"), "--step-length", "0.1", "--begin", "0",
+                                "--end", "150", "--no-step-log", "true", "--summary-output", summary],
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            steps = list(ET.parse(summary).getroot().iter("step"))
+            running = [int(s.get("running")) for s in steps]
+        self.assertGreater(int(steps[-1].get("arrived")), 50)  # the premise: vehicles left
+        self.assertEqual(got["steps"], len(running))
+        self.assertEqual(got["vehicle_steps"], sum(running))
+        self.assertEqual(got["peak_vehicles"], max(running))
+
+    def test_in_turns_as_at_once(self):
+        from middleway_sumo.core import reference_road as R
+        with tempfile.TemporaryDirectory() as d:
+            once = R.run(self.stepper, self.netconvert, d, 90.0, 0.1)
+        with tempfile.TemporaryDirectory() as d, R.Stepper(self.stepper, self.netconvert, d, 90.0, 0.1) as s:
+            turns = [s.advance(t) for t in (30.0, 60.0, 90.0)]
+        self.assertEqual([t["steps"] for t in turns], [300, 600, 900])
+        self.assertLess(turns[0]["vehicle_steps"], turns[1]["vehicle_steps"])
+        self.assertLess(turns[0]["cpu_s"], turns[2]["cpu_s"])
+        for k in ("steps", "vehicle_steps", "peak_vehicles"):
+            self.assertEqual(turns[-1][k], once[k], k)
+
+    def test_a_bad_request_is_an_error_naming_it(self):
+        from middleway_sumo.core import reference_road as R
+        with tempfile.TemporaryDirectory() as d, R.Stepper(self.stepper, self.netconvert, d, 30.0, 0.1) as s:
+            with self.assertRaisesRegex(RuntimeError, "reference_road_stepper failed: .*not a simulated time: 'nan'"):
+                s.advance(float("nan"))

@@ -23,3 +23,12 @@ def derive_vsl_schedule_tool():
         raise RuntimeError("middleway_sim's derive_vsl_schedule not found in the workspace (build middleway_sim; "
                            "an install space needs middleway_sim to install it)")
     return found[0]
+
+
+def reference_road_stepper():
+    """The benchmark's SUMO-alone reference road in libsumo (src/tools/reference_road_stepper.cpp)."""
+    import catkin.find_in_workspaces as fw  # noqa: E402
+    found = fw.find_in_workspaces(project="middleway_sumo", path="reference_road_stepper", search_dirs=["libexec"])
+    if not found:
+        raise RuntimeError("middleway_sumo's reference_road_stepper not found in the workspace (build middleway_sumo)")
+    return found[0]
