@@ -9,7 +9,6 @@ capacity is the measured queue discharge. Expectations from outside the code und
 - read back from SUMO at 1 Hz during a run: every human driver on a head edge has that time
   gap, every one elsewhere on the main line the vType's 1.2 s, a controlled vehicle its vType's
   own (SUMO's default 1 s) wherever it is, and every vehicle keeps its vType."""
-import datetime
 import math
 import os
 import tempfile
@@ -23,14 +22,10 @@ from middleway_sumo.core import network as N  # noqa: E402
 from middleway_sumo.core import simulation as S  # noqa: E402
 from middleway_sumo.core.simulation import RunConfig, run  # noqa: E402
 from middleway_sumo.ros import paths  # noqa: E402
+from local_time import unix  # noqa: E402
 
 MM_HI, MM_LO = 56.6, 54.9
 V0_MPS = 70 * 0.44704
-
-
-def unix(day, hh, mi):
-    d = datetime.datetime.strptime(day, "%Y-%m-%d").replace(hour=hh, minute=mi)
-    return (d - datetime.datetime(1970, 1, 1)).total_seconds() - C.CDT_OFFSET_S
 
 
 def idm_flow_max_veh_s(tau_s, s0_m=2.5, length_m=4.8, delta=4.0):

@@ -26,7 +26,6 @@ Expectations from outside the code under test:
   read from SUMO's network) its lane-change model's lcAssertive (read back from SUMO) is 3,
   on any main-line lane 1; it keeps its vType (where it came from) and the speed factor SUMO
   drew for it."""
-import datetime
 import math
 import os
 import subprocess
@@ -42,6 +41,7 @@ from middleway_sumo.core import network as N  # noqa: E402
 from middleway_sumo.core.simulation import RunConfig, run, sumo_command  # noqa: E402
 
 from middleway_sumo.ros import paths  # noqa: E402
+from local_time import unix  # noqa: E402
 from middleway_sumo.core.env import sumo_binary  # noqa: E402
 
 
@@ -57,11 +57,6 @@ PENETRATION = 0.1
 RAMP_LC_ASSERTIVE, MAIN_LC_ASSERTIVE = 3.0, 1.0   # the README's model section
 MERGED_LC_ASSERTIVE = 1.0                          # the variant RampDriversMerge runs
 BRAKE_MPS2 = 3.5   # the controlled vType's decel (network._vtypes), the weakest brake on the road
-
-
-def unix(day, hh, mi):
-    d = datetime.datetime.strptime(day, "%Y-%m-%d").replace(hour=hh, minute=mi)
-    return (d - datetime.datetime(1970, 1, 1)).total_seconds() - C.CDT_OFFSET_S
 
 
 class SafeSpeed(unittest.TestCase):

@@ -10,7 +10,6 @@ it; its queue is deeper and shorter than the real one: at the queue's upstream e
 (real 39.6 mph), it ran 55.5 mph. That station is an expected failure here, kept so that the
 suite says when the model reaches it. (The fitted model before, s0 13.5 m, held the whole
 queue on this stretch but let 28 % less of the real throughput through the whole corridor.)"""
-import datetime
 import os
 import tempfile
 import unittest
@@ -22,14 +21,10 @@ from middleway_sumo.core import corridor as C  # noqa: E402
 from middleway_sumo.core import speed_field  # noqa: E402
 from middleway_sumo.core.simulation import RunConfig, run  # noqa: E402
 from middleway_sumo.ros import paths  # noqa: E402
+from local_time import unix  # noqa: E402
 
 MM_HI, MM_LO = 56.6, 54.9
 DURATION_S = 900.0
-
-
-def unix(day, hh, mi):
-    d = datetime.datetime.strptime(day, "%Y-%m-%d").replace(hour=hh, minute=mi)
-    return (d - datetime.datetime(1970, 1, 1)).total_seconds() - C.CDT_OFFSET_S
 
 
 class QueueAppears(unittest.TestCase):
