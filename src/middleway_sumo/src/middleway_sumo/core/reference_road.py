@@ -71,16 +71,16 @@ class Stepper:
                 "vehicle_steps": int(reply[3]), "peak_vehicles": int(reply[4])}
 
     def close(self):
-        if self._p.poll() is None:
-            try:
-                self._p.stdin.close()
-            except BrokenPipeError:
-                pass
-            try:
-                self._p.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                self._p.kill()
-                self._p.wait()
+        """End of input closes the simulation; the stepper then exits."""
+        try:
+            self._p.stdin.close()
+        except BrokenPipeError:  # it had exited already
+            pass
+        try:
+            self._p.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            self._p.kill()
+            self._p.wait()
         self._p.stdout.close()
 
     def __enter__(self):

@@ -16,19 +16,21 @@ def rds_csv(day="2024-07-08"):
     return os.path.join(package_path("vsl_viz"), "data", "rds", day + ".csv")
 
 
-def derive_vsl_schedule_tool():
-    import catkin.find_in_workspaces as fw  # noqa: E402 (catkin's own lookup of built tools)
-    found = fw.find_in_workspaces(project="middleway_sim", path="derive_vsl_schedule", search_dirs=["libexec"])
+def built_tool(project, name):
+    """A package's built executable (lib/PROJECT in the devel or install space), by catkin's own
+    lookup of built tools."""
+    import catkin.find_in_workspaces as fw  # noqa: E402
+    found = fw.find_in_workspaces(project=project, path=name, search_dirs=["libexec"])
     if not found:
-        raise RuntimeError("middleway_sim's derive_vsl_schedule not found in the workspace (build middleway_sim; "
-                           "an install space needs middleway_sim to install it)")
+        raise RuntimeError("%s's %s not found in the workspace (build %s; an install space needs %s to "
+                           "install it)" % (project, name, project, project))
     return found[0]
+
+
+def derive_vsl_schedule_tool():
+    return built_tool("middleway_sim", "derive_vsl_schedule")
 
 
 def reference_road_stepper():
     """The benchmark's SUMO-alone reference road in libsumo (src/tools/reference_road_stepper.cpp)."""
-    import catkin.find_in_workspaces as fw  # noqa: E402
-    found = fw.find_in_workspaces(project="middleway_sumo", path="reference_road_stepper", search_dirs=["libexec"])
-    if not found:
-        raise RuntimeError("middleway_sumo's reference_road_stepper not found in the workspace (build middleway_sumo)")
-    return found[0]
+    return built_tool("middleway_sumo", "reference_road_stepper")
