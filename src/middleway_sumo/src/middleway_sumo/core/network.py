@@ -168,8 +168,7 @@ class Network:
         raise ValueError("no path from %s to %s" % (origin, destination))
 
     def _route_id(self, origin, destination):
-        self._routes.setdefault((origin, destination), "r_%s_%s" % (origin, destination))
-        return self._routes[(origin, destination)]
+        return self._routes.setdefault((origin, destination), "r_%s_%s" % (origin, destination))
 
     def _destinations(self, from_mm):
         """(destination edge, share) of a vehicle entering the main line at from_mm: each
