@@ -6,6 +6,11 @@ capacity is the measured queue discharge. Expectations from outside the code und
   equals the discharge flow;
 - the stretch of the real queue's head on 2024-07-08 06:50 (MM 56.6 -> 54.9): the head is
   between stations 55.59 (33.4 mph, window mean) and 55.26 (47.3 mph), the data's own speeds;
+- per interval of the whole morning: a drop while the station upstream of the head is
+  congested and none once it runs free (the real queue clears at about 09:00), its discharge
+  the flow past the head in that interval, both summed here from the CSV's lane columns;
+- a run told three intervals' time gaps (one without a drop) gives each driver on the head
+  the interval's time gap, and in the interval without a drop its own;
 - read back from SUMO at 1 Hz during a run: every human driver on a head edge has that time
   gap, every one elsewhere on the main line the vType's 1.2 s, a controlled vehicle its vType's
   own (SUMO's default 1 s) wherever it is, and every vehicle keeps its vType."""
@@ -38,24 +43,76 @@ def idm_flow_max_veh_s(tau_s, s0_m=2.5, length_m=4.8, delta=4.0):
 
 class HeadTimeGapFit(unittest.TestCase):
     def test_the_fitted_time_gap_carries_the_discharge(self):
-        for veh_h in (1400.0, 1640.0, 1900.0):
-            hd = C.human_driver(veh_h / 3600.0)
-            self.assertGreater(hd.head_tau_s, hd.tau_s)
-            self.assertAlmostEqual(idm_flow_max_veh_s(hd.head_tau_s) * 3600.0, veh_h, delta=1.0, msg=veh_h)
-            # the rest of the road: the IDM's common values
-            self.assertEqual((hd.tau_s, hd.min_gap_m, hd.delta), (1.2, 2.5, 4.0))
+        flows = (1400.0, None, 1640.0, 1900.0)
+        hd = C.human_driver([None if q is None else q / 3600.0 for q in flows])
+        self.assertEqual(len(hd.head_tau_s), 4)
+        self.assertIsNone(hd.head_tau_s[1])   # an interval without a queue: no drop
+        for veh_h, tau in zip(flows, hd.head_tau_s):
+            if veh_h is None:
+                continue
+            self.assertGreater(tau, hd.tau_s)
+            self.assertAlmostEqual(idm_flow_max_veh_s(tau) * 3600.0, veh_h, delta=1.0, msg=veh_h)
+        self.assertGreater(hd.head_tau_s[0], hd.head_tau_s[2])   # less discharge, a longer gap
+        # the rest of the road: the IDM's common values
+        self.assertEqual((hd.tau_s, hd.min_gap_m, hd.delta), (1.2, 2.5, 4.0))
 
     def test_no_drop_where_the_road_carries_no_more(self):
         own = idm_flow_max_veh_s(1.2)   # about 2140 veh/h/lane
-        self.assertIsNone(C.human_driver((own * 3600.0 + 20.0) / 3600.0).head_tau_s)
+        hd = C.human_driver([(own * 3600.0 + 20.0) / 3600.0])
+        self.assertEqual(hd.head_tau_s, (None,))
+        self.assertFalse(hd.head_drop)
 
     def test_bad_discharge_refused(self):
         for bad in (math.nan, math.inf, 0.0, -0.1):
             with self.assertRaises(C.DataError, msg=bad):
-                C.human_driver(bad)
+                C.human_driver([1640.0 / 3600.0, bad])
         with self.assertRaises(C.DataError) as cm:   # needs a time gap above 10 s
-            C.human_driver(100.0 / 3600.0)
+            C.human_driver([100.0 / 3600.0])
         self.assertIn("100 veh/h/lane", str(cm.exception))
+
+
+def csv_interval_means(path, mm, a, b):
+    """(mean speed mph over the lanes and bins, mean flow veh/s per lane) of station mm over the
+    bins in (a, b], summed from the RDS CSV's lane columns (rows with all four lanes only)."""
+    import csv
+    speeds, flows = [], []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            if abs(float(r["milemarker"]) - mm) > 1e-6 or not (a < float(r["time_unix_fix"]) <= b):
+                continue
+            try:
+                sp = [float(r["lane%d_speed" % i]) for i in range(1, 5)]
+                vol = [float(r["lane%d_volume" % i]) for i in range(1, 5)]
+            except ValueError:
+                continue
+            if all(0.0 < x <= 100.0 for x in sp):
+                speeds.append(sum(sp) / 4.0)
+                flows.append(sum(vol) / 4.0 / 30.0)
+    return sum(speeds) / len(speeds), sum(flows) / len(flows)
+
+
+class HeadDischargePerInterval(unittest.TestCase):
+    """The whole morning of 2024-07-08 on the whole corridor, 06:00:30 + 14370 s: 16 intervals."""
+
+    def test_a_drop_while_the_real_queue_stands_and_none_once_it_clears(self):
+        rds = C.load_rds(paths.rds_csv("2024-07-08"))
+        t0, dur = unix("2024-07-08", 6, 0) + 30.0, 14370.0
+        stations = [mm for mm in rds.stations_mm if C.MM_END <= mm <= C.MM_START]
+        self.assertEqual(C.queue_head(rds, t0, t0 + dur, stations), (55.59, 55.26))
+        got = C.head_discharge_veh_s(rds, t0, t0 + dur, stations)
+        self.assertEqual(len(got), 16)
+        congested = []
+        for i, q in enumerate(got):
+            a, b = t0 + i * C.HEAD_INTERVAL_S, min(t0 + dur, t0 + (i + 1) * C.HEAD_INTERVAL_S)
+            v_up, _ = csv_interval_means(rds.path, 55.59, a, b)
+            _, q_down = csv_interval_means(rds.path, 55.26, a, b)
+            congested.append(v_up < 45.0)
+            if v_up < 45.0:
+                self.assertAlmostEqual(q, q_down, delta=0.02 * q_down, msg="interval %d" % i)
+            else:
+                self.assertIsNone(q, "interval %d: MM 55.59 at %.1f mph" % (i, v_up))
+        # the data's own morning: the queue stands at the head until about 09:00 local, then clears
+        self.assertEqual(congested, [True] * 12 + [False] * 4)
 
 
 class HeadTimeGapInTheRun(unittest.TestCase):
@@ -84,14 +141,15 @@ class HeadTimeGapInTheRun(unittest.TestCase):
     def test_the_head_is_the_datas(self):
         self.assertEqual(self.head, (55.59, 55.26))
         self.assertTrue(self.head_edges)
-        self.assertIsNotNone(self.hd.head_tau_s)
+        self.assertEqual(len(self.hd.head_tau_s), 1)   # a 120 s window: one interval
+        self.assertIsNotNone(self.hd.head_tau_s[0])
 
     def test_time_gaps_read_back(self):
         on_head = [s for s in self.samples if s[2] in self.head_edges]
         off_head = [s for s in self.samples if s[2].startswith("m") and s[2] not in self.head_edges]
         human = (N.HUMAN_VTYPE_ID, N.HUMAN_RAMP_VTYPE_ID)
         print("samples: %d on the head edges, %d elsewhere on the main line" % (len(on_head), len(off_head)))
-        for where, got, want_human in (("head", on_head, self.hd.head_tau_s), ("elsewhere", off_head, self.hd.tau_s)):
+        for where, got, want_human in (("head", on_head, self.hd.head_tau_s[0]), ("elsewhere", off_head, self.hd.tau_s)):
             self.assertGreater(len([s for s in got if s[1] in human]), 100, where)
             self.assertGreater(len([s for s in got if s[1] == N.CONTROLLED_VTYPE_ID]), 10, where)
             wrong = [s for s in got if abs(s[3] - (want_human if s[1] in human else 1.0)) > 1e-9]
@@ -112,12 +170,47 @@ class HeadEdgesChecked(unittest.TestCase):
                       set_speed_mps=S.SET_SPEED_MPS, step_s=S.STEP_S, radar_period_s=S.RADAR_PERIOD_S,
                       min_gap_m=S.MIN_GAP_M, paper_rule_tol_mps=S.PAPER_RULE_TOL_MPS,
                       hard_brake_mps2=S.HARD_BRAKE_MPS2, headway_min_speed_mps=S.HEADWAY_MIN_SPEED_MPS,
-                      lead_range_m=250.0, follower_range_m=S.FOLLOWER_RANGE_M, head_tau_s=1.7)
+                      lead_range_m=250.0, follower_range_m=S.FOLLOWER_RANGE_M, head_tau_s=[1.7])
             Run(**dict(ok, head_edges=list(net.head_edges))).close()   # the network's own edges start
             with self.assertRaises(ValueError) as cm:
                 Run(**dict(ok, head_edges=[net.head_edges[0], "no_such_edge"]))
             self.assertIn("head_edges: edge 'no_such_edge' is not in the network", str(cm.exception))
             Run(**dict(ok, head_edges=list(net.head_edges))).close()   # and the failed start left none open
+
+
+class HeadTimeGapPerInterval(unittest.TestCase):
+    def test_each_interval_its_time_gap_and_none_without_a_drop(self):
+        from middleway_sumo.sumo_fleet import Run
+        rds = C.load_rds(paths.rds_csv("2024-07-08"))
+        t0 = unix("2024-07-08", 6, 50)
+        schedule, interval_s = [1.7, None, 2.3], 20.0
+        samples = []   # (t, tau) of the human drivers on a head edge
+        with tempfile.TemporaryDirectory() as work:
+            net = N.Network(rds, C.load_westbound_gantries(paths.gantries_csv()), MM_HI, MM_LO, t0, t0 + 60.0)
+            net.write(work, 0.0)
+            sim = Run(sumo_args=S.sumo_command(net, 1, 60.0, S.TIME_TO_TELEPORT_S),
+                      leftmost_lane="%s_%d" % (net.main_edges[0], C.LANES - 1), drive_mode=0,
+                      set_speed_mps=S.SET_SPEED_MPS, step_s=S.STEP_S, radar_period_s=S.RADAR_PERIOD_S,
+                      min_gap_m=S.MIN_GAP_M, paper_rule_tol_mps=S.PAPER_RULE_TOL_MPS,
+                      hard_brake_mps2=S.HARD_BRAKE_MPS2, headway_min_speed_mps=S.HEADWAY_MIN_SPEED_MPS,
+                      lead_range_m=250.0, follower_range_m=S.FOLLOWER_RANGE_M,
+                      head_edges=list(net.head_edges), head_tau_s=schedule, head_interval_s=interval_s)
+            try:
+                for _ in range(599):
+                    t = sim.advance()
+                    if round(t * 10) % 10 or round(t) % 20 == 0:
+                        continue   # 1 Hz, away from the intervals' ends
+                    for vid, (vtype, road, _, _, _, tau) in sim.vehicle_types("").items():
+                        if road in net.head_edges and vtype in (N.HUMAN_VTYPE_ID, N.HUMAN_RAMP_VTYPE_ID):
+                            samples.append((t, tau))
+            finally:
+                sim.close()
+        for k, want in enumerate(schedule):
+            got = [tau for t, tau in samples if k * interval_s < t < (k + 1) * interval_s]
+            self.assertGreater(len(got), 50, "interval %d" % k)
+            want = net.human.tau_s if want is None else want
+            wrong = [tau for tau in got if abs(tau - want) > 1e-9]
+            self.assertEqual(wrong[:5], [], "interval %d: %d of %d samples not at %g s" % (k, len(wrong), len(got), want))
 
 
 if __name__ == "__main__":

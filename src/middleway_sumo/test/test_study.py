@@ -509,18 +509,23 @@ class RunRefusesBadParameters(unittest.TestCase):
                 Run(**dict(ok, controller_params=params))
             self.assertIn(msg, str(cm.exception))
         # the ramp drivers' switch: finite lane-change parameters, and a vType with them; the
-        # capacity drop: a time gap in [0.1, 10] s, and only with the edges it holds on
+        # capacity drop: time gaps in [0.1, 10] s, an interval of at least 1 s, and only with the edges
+        # they hold on
         for extra, msg in (({"ramp_type_id": "r", "merged_lc_params": {"lcAssertive": math.nan}},
                             "merged_lc_params/lcAssertive"),
                            ({"ramp_type_id": "r", "merged_lc_params": {"lcAssertive": math.inf}},
                             "merged_lc_params/lcAssertive"),
                            ({"ramp_type_id": "r"}, "ramp_type_id, merged_lc_params: give both or neither"),
                            ({"merged_lc_params": {"lcAssertive": 1.0}}, "give both or neither"),
-                           ({"head_edges": ["m1"], "head_tau_s": math.nan}, "head_tau_s"),
-                           ({"head_edges": ["m1"], "head_tau_s": math.inf}, "head_tau_s"),
-                           ({"head_edges": ["m1"], "head_tau_s": 0.0}, "head_tau_s"),
-                           ({"head_edges": ["m1"], "head_tau_s": 11.0}, "head_tau_s"),
-                           ({"head_tau_s": 1.7}, "head_tau_s without head_edges")):
+                           ({"head_edges": ["m1"], "head_tau_s": [math.nan]}, "head_tau_s[0]"),
+                           ({"head_edges": ["m1"], "head_tau_s": [1.7, math.inf]}, "head_tau_s[1]"),
+                           ({"head_edges": ["m1"], "head_tau_s": [None, 0.0]}, "head_tau_s[1]"),
+                           ({"head_edges": ["m1"], "head_tau_s": [11.0]}, "head_tau_s[0]"),
+                           ({"head_edges": ["m1"], "head_tau_s": []}, "head_edges without head_tau_s"),
+                           ({"head_edges": ["m1"], "head_tau_s": [1.7], "head_interval_s": math.nan},
+                            "head_interval_s"),
+                           ({"head_edges": ["m1"], "head_tau_s": [1.7], "head_interval_s": 0.0}, "head_interval_s"),
+                           ({"head_tau_s": [1.7]}, "head_tau_s without head_edges")):
             with self.assertRaises(ValueError, msg=str(extra)) as cm:
                 Run(**dict(ok, **extra))
             self.assertIn(msg, str(cm.exception))

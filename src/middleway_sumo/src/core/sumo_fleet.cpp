@@ -56,8 +56,13 @@ SumoFleetConfig started(SumoFleetConfig c) {
   check.require(c.ramp_type_id.empty() == c.merged_lc_params.empty(),
                 "ramp_type_id, merged_lc_params: give both or neither");
   for (const auto& [name, value] : c.merged_lc_params) check.finite("merged_lc_params/" + name, value);
-  if (!c.head_edges.empty()) check.range("head_tau_s", c.head_tau_s, 0.1, 10.0);
-  check.require(!c.head_edges.empty() || c.head_tau_s == 0.0, "head_tau_s without head_edges");
+  if (!c.head_edges.empty()) {
+    check.range("head_interval_s", c.head_interval_s, 1.0, 86400.0);
+    check.require(!c.head_tau_s.empty(), "head_edges without head_tau_s");
+    for (std::size_t k = 0; k < c.head_tau_s.size(); ++k)
+      if (c.head_tau_s[k]) check.range("head_tau_s[" + std::to_string(k) + "]", *c.head_tau_s[k], 0.1, 10.0);
+  }
+  check.require(!c.head_edges.empty() || c.head_tau_s.empty(), "head_tau_s without head_edges");
   if (!check.ok()) throw std::invalid_argument("SumoFleetRun: " + check.message());
   ms::Fleet{c.fleet};  // the fleet's own checks (the lane geometry is refilled from SUMO below)
   if (g_open.exchange(true)) throw std::runtime_error("SumoFleetRun: a SUMO run is already open in this process");
@@ -210,27 +215,34 @@ void SumoFleetRun::switchMergedRampDrivers() {
 
 void SumoFleetRun::applyHeadTimeGap() {
   if (config_.head_edges.empty()) return;
+  const double k_real = std::floor(t_s_ / config_.head_interval_s);
+  const std::size_t last = config_.head_tau_s.size() - 1;
+  const std::optional<double> tau =
+      config_.head_tau_s[k_real <= 0.0 ? 0 : std::min(last, static_cast<std::size_t>(k_real))];
   head_seen_.clear();
-  for (const std::string& edge : config_.head_edges)
-    for (const std::string& vid : libsumo::Edge::getLastStepVehicleIDs(edge)) {
-      const auto v = vehicles_.find(vid);
-      if (v == vehicles_.end() || v->second.controlled) continue;  // the controlled: their laws set v
-      head_seen_.insert(vid);
-      if (at_head_.count(vid)) continue;
-      at_head_[vid] = libsumo::Vehicle::getTau(vid);
-      libsumo::Vehicle::setTau(vid, config_.head_tau_s);
-    }
+  if (tau) {
+    for (const std::string& edge : config_.head_edges)
+      for (const std::string& vid : libsumo::Edge::getLastStepVehicleIDs(edge)) {
+        const auto v = vehicles_.find(vid);
+        if (v == vehicles_.end() || v->second.controlled) continue;  // the controlled: their laws set v
+        head_seen_.insert(vid);
+        const auto [h, fresh] = at_head_.try_emplace(vid, HeadTau{0.0, *tau});
+        if (fresh) h->second.own_s = libsumo::Vehicle::getTau(vid);
+        if (fresh || h->second.set_s != *tau) libsumo::Vehicle::setTau(vid, *tau);  // a new interval's
+        h->second.set_s = *tau;
+      }
+  }
   for (auto it = at_head_.begin(); it != at_head_.end();) {
     if (head_seen_.count(it->first)) {
       ++it;
     } else if (!vehicles_.count(it->first)) {
       it = at_head_.erase(it);  // arrived or removed by a collision
     } else {
-      const std::string road = libsumo::Vehicle::getRoadID(it->first);
+      const std::string road = tau ? libsumo::Vehicle::getRoadID(it->first) : std::string();
       if (!road.empty() && road[0] == ':') {
         ++it;  // on a junction: between two head edges, or just past the last
       } else {
-        libsumo::Vehicle::setTau(it->first, it->second);
+        libsumo::Vehicle::setTau(it->first, it->second.own_s);  // off the head, or an interval without a drop
         it = at_head_.erase(it);
       }
     }

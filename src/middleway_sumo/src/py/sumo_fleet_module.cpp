@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,7 +62,8 @@ PYBIND11_MODULE(sumo_fleet, m) {
                        std::unordered_map<std::string, std::string> exit_of, int main_lanes,
                        std::string arrival_marker, std::string ramp_type_id,
                        std::map<std::string, double> merged_lc_params,
-                       std::vector<std::string> head_edges, double head_tau_s,
+                       std::vector<std::string> head_edges, std::vector<std::optional<double>> head_tau_s,
+                       double head_interval_s,
                        double lead_range_m, double follower_range_m,
                        int speed_mode_barrier, int speed_mode_merge, int run_seed,
                        std::map<std::string, double> controller_params) {
@@ -89,7 +91,8 @@ PYBIND11_MODULE(sumo_fleet, m) {
              c.ramp_type_id = std::move(ramp_type_id);
              c.merged_lc_params = std::move(merged_lc_params);
              c.head_edges = std::move(head_edges);
-             c.head_tau_s = head_tau_s;
+             c.head_tau_s = std::move(head_tau_s);
+             c.head_interval_s = head_interval_s;
              c.lead_range_m = lead_range_m;
              c.follower_range_m = follower_range_m;
              c.speed_mode_barrier = speed_mode_barrier;
@@ -112,7 +115,8 @@ PYBIND11_MODULE(sumo_fleet, m) {
            py::arg("exit_of") = std::unordered_map<std::string, std::string>{},
            py::arg("main_lanes") = mw::RoadRules{}.main_lanes, py::arg("arrival_marker") = std::string(),
            py::arg("ramp_type_id") = std::string(), py::arg("merged_lc_params") = std::map<std::string, double>{},
-           py::arg("head_edges") = std::vector<std::string>{}, py::arg("head_tau_s") = mw::SumoFleetConfig{}.head_tau_s,
+           py::arg("head_edges") = std::vector<std::string>{}, py::arg("head_tau_s") = std::vector<std::optional<double>>{},
+           py::arg("head_interval_s") = mw::SumoFleetConfig{}.head_interval_s,
            py::arg("lead_range_m"), py::arg("follower_range_m"),
            py::arg("speed_mode_barrier") = mw::SumoFleetConfig{}.speed_mode_barrier,
            py::arg("speed_mode_merge") = mw::SumoFleetConfig{}.speed_mode_merge, py::arg("run_seed") = 1,

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -55,11 +56,14 @@ struct SumoFleetConfig {
   // SUMO's lane-change model keeps the parameters of the vType it was built with.)
   std::string ramp_type_id;
   std::map<std::string, double> merged_lc_params;
-  // The capacity drop at the window's queue head: a human driver on one of head_edges drives
-  // with the time gap head_tau_s (Vehicle::setTau, IDM's T) and gets its own back once off
-  // them (a junction between two of them keeps it). Empty head_edges: none.
+  // The capacity drop at the window's queue head: while interval k of head_interval_s (from
+  // t = 0) lasts, a human driver on one of head_edges drives with the time gap head_tau_s[k]
+  // (Vehicle::setTau, IDM's T) and gets its own back once off them (a junction between two of
+  // them keeps it); an empty head_tau_s[k] is an interval without a drop, and the last value
+  // holds past the last interval. Empty head_edges: none.
   std::vector<std::string> head_edges;
-  double head_tau_s = 0.0;
+  std::vector<std::optional<double>> head_tau_s;
+  double head_interval_s = 900.0;
   double lead_range_m = 250.0;            // SUMO's leader search (the ACC's lead range)
   double follower_range_m = 60.0;         // "directly behind"
   int speed_mode_barrier = 0;             // all of SUMO's checks off: the barrier keeps the gap
@@ -160,7 +164,10 @@ class SumoFleetRun {
   };
   std::vector<Merging> merging_;         // ramp drivers not yet off their acceleration lane
   void switchMergedRampDrivers();
-  std::unordered_map<std::string, double> at_head_;  // human drivers at head_tau_s -> their own tau
+  struct HeadTau {
+    double own_s, set_s;  // the driver's own time gap, the one the head gave it
+  };
+  std::unordered_map<std::string, HeadTau> at_head_;  // human drivers at a head time gap
   std::unordered_set<std::string> head_seen_;        // scratch: those on a head edge this step
   void applyHeadTimeGap();
   std::vector<Collision> last_collisions_;

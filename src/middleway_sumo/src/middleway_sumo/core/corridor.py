@@ -28,6 +28,10 @@ RAMP_THRESHOLD_VEH_H = 250.0
 DEMAND_INTERVAL_S = 300.0
 CDT_OFFSET_S = -5 * 3600.0   # the corridor's local time in July (CDT = UTC-5)
 CONGESTED_MPH = 45.0         # a station bin below this is congested
+# the capacity drop's interval: the head's time gap is fitted per interval of this length
+# (30 bins of the station past the head: the 30 s counts' noise averages to a few percent,
+# within which the arrivals and the discharge decide whether a queue holds)
+HEAD_INTERVAL_S = 900.0
 
 
 class DataError(Exception):
@@ -234,9 +238,16 @@ class HumanDriver:
     # a ramp driver's lcAssertive once off its acceleration lane (chosen by the same RMSE among
     # 1, 2 and 3: README, "Ramp drivers after the merge"); equal to ramp_lc_assertive: no switch
     merged_lc_assertive: float = 3.0
-    # the time gap T of the drivers at the window's queue head (fitted: head_time_gap_s); None:
-    # the head has no lower capacity than the rest of the road
-    head_tau_s: float = None
+    # the time gap T of the drivers at the window's queue head, one per HEAD_INTERVAL_S from the
+    # window's start (fitted: head_time_gaps_s); None in an interval: no lower capacity than the
+    # rest of the road then (no queue at the head, or the discharge above the IDM's own)
+    head_tau_s: tuple = ()
+    head_interval_s: float = HEAD_INTERVAL_S
+
+    @property
+    def head_drop(self):
+        """Whether the head has a lower capacity in any interval."""
+        return any(t is not None for t in self.head_tau_s)
 
     @property
     def speed_factor(self):
@@ -322,10 +333,33 @@ def head_time_gap_s(hd, capacity_veh_s):
     return 0.5 * (lo + hi)
 
 
-def human_driver(capacity_veh_s):
+def head_discharge_veh_s(rds, t0, t1, stations, interval_s=HEAD_INTERVAL_S):
+    """The queue discharge per lane (veh/s) at the window's queue head (queue_head), per interval
+    of interval_s from t0: the mean flow over the interval at the head's downstream station
+    while its upstream station is congested (interval mean < CONGESTED_MPH); None while that
+    station runs free (the queue has cleared: no drop). An interval without usable bins at
+    either station takes the window's discharge (discharge_flow_veh_s). [] without a head."""
+    head = queue_head(rds, t0, t1, stations)
+    if head is None:
+        return []
+    u, d = head
+    out = []
+    for i in range(max(1, int(math.ceil((t1 - t0) / interval_s - 1e-9)))):
+        a, b = t0 + i * interval_s, min(t1, t0 + (i + 1) * interval_s)
+        vu, qd = window_mean(rds, u, a, b, rds.speed_mph), window_mean(rds, d, a, b, rds.volume_veh)
+        if vu is None or qd is None:
+            out.append(discharge_flow_veh_s(rds, t0, t1, stations))
+        else:
+            out.append(qd / LANES / 30.0 if vu < CONGESTED_MPH else None)
+    return out
+
+
+def human_driver(capacities_veh_s, interval_s=HEAD_INTERVAL_S):
     """The human drivers (the rule, written down): the IDM's common values everywhere (HumanDriver's
-    T 1.2 s, s0 2.5 m, delta 4), and at the window's queue head the time gap whose equilibrium
-    capacity is the measured queue discharge capacity_veh_s (discharge_flow_veh_s): the
-    capacity drop where the real queue discharges."""
-    hd = HumanDriver()
-    return dataclasses.replace(hd, head_tau_s=head_time_gap_s(hd, capacity_veh_s))
+    T 1.2 s, s0 2.5 m, delta 4), and at the window's queue head, in each interval of interval_s,
+    the time gap whose equilibrium capacity is the queue discharge measured in it
+    (capacities_veh_s, per interval: head_discharge_veh_s; None: no drop then): the capacity
+    drop where and while the real queue discharges."""
+    hd = HumanDriver(head_interval_s=interval_s)
+    return dataclasses.replace(hd, head_tau_s=tuple(None if c is None else head_time_gap_s(hd, c)
+                                                    for c in capacities_veh_s))

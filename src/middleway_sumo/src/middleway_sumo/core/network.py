@@ -59,8 +59,8 @@ class Network:
             raise C.DataError("fewer than 2 RDS stations between MM %.2f and %.2f" % (mm_lo, mm_hi))
         # human drivers: the IDM's common values, a capacity drop at the queue head fitted to its discharge
         self.queue_head = C.queue_head(rds, t0, t1, self.stations)   # (mm upstream, mm downstream) or None
-        self.capacity_veh_s = C.discharge_flow_veh_s(rds, t0, t1, self.stations)
-        self.human = human if human is not None else C.human_driver(self.capacity_veh_s)
+        self.head_capacity_veh_s = C.head_discharge_veh_s(rds, t0, t1, self.stations)   # per interval
+        self.human = human if human is not None else C.human_driver(self.head_capacity_veh_s)
         if human_params:
             self.human = dataclasses.replace(self.human, **human_params)
         self.initial_state = initial_state

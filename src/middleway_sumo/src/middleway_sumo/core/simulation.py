@@ -205,8 +205,9 @@ def open_run(sumo_args, leftmost_lane, drive_mode, seed, visible_roads="m:", sam
                      exit_of=dict(net.exit_edge), main_lanes=C.LANES, arrival_marker="_%s_" % net.main_edges[-1])
         if net.human.merged_lc_assertive != net.human.ramp_lc_assertive:
             roads.update(ramp_type_id=HUMAN_RAMP_VTYPE_ID, merged_lc_params={"lcAssertive": net.human.merged_lc_assertive})
-        if net.head_edges and net.human.head_tau_s is not None:
-            roads.update(head_edges=list(net.head_edges), head_tau_s=net.human.head_tau_s)
+        if net.head_edges and net.human.head_drop:
+            roads.update(head_edges=list(net.head_edges), head_tau_s=list(net.human.head_tau_s),
+                         head_interval_s=net.human.head_interval_s)
     return Run(sumo_args=sumo_args, leftmost_lane=leftmost_lane, drive_mode=drive_mode, set_speed_mps=SET_SPEED_MPS,
                step_s=STEP_S, radar_period_s=RADAR_PERIOD_S, min_gap_m=MIN_GAP_M,
                paper_rule_tol_mps=PAPER_RULE_TOL_MPS, hard_brake_mps2=HARD_BRAKE_MPS2,
