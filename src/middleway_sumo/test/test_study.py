@@ -230,6 +230,14 @@ class CollisionClasses(unittest.TestCase):
             ({"victim_lane_changes_5s": "0", "victim_speed_mps": "5.0"}, ("rear_end", "controlled->human")),
             ({"collider_type": "human_d", "victim_type": "middleway_d", "victim_lane_changes_5s": "0",
               "collider_lane_changes_5s": "1"}, ("collider_lane_change", "human->controlled")),
+            # the whole morning at p = 0.1 (t = 7347 s): the car changed lanes 1.9 s before, the
+            # ramp driver 1.2 s before, into the car's lane 11.4 m ahead of it: the ramp driver's cut-in
+            ({"collider_lane_changes_5s": "1", "collider_since_lane_change_s": "1.9",
+              "victim_since_lane_change_s": "1.2", "victim_type": "human_ramp_d", "victim_speed_mps": "2.33"},
+             ("cut_in", "controlled->human")),
+            # both changed, the collider last (0.4 s before, the victim 3.0 s): the collider's change
+            ({"collider_lane_changes_5s": "1", "collider_since_lane_change_s": "0.4",
+              "victim_since_lane_change_s": "3.0"}, ("collider_lane_change", "controlled->human")),
         ]
         for change, want in cases:
             self.assertEqual(classify(dict(self.BASE, **change)), want, change)

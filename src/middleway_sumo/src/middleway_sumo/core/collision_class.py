@@ -13,9 +13,9 @@ that holds gives the class:
   collider had kept its lane (SUMO stops a vehicle dead where its lane does not continue on
   its route; a collider that has just changed lanes onto a standing vehicle is the next
   class but one, whatever the lane does further on);
-- cut_in: the victim changed lanes in the 5 s before and the collider did not (the victim
-  came into the collider's lane in front of it);
-- collider_lane_change: the collider changed lanes in the 5 s before;
+- cut_in: the victim changed lanes in the 5 s before and the collider did not, or did so
+  earlier than the victim (the victim came last into the lane, in front of the collider);
+- collider_lane_change: the collider changed lanes in the 5 s before, the last of the two;
 - rear_end: the rest, the collider ran into a vehicle it had followed in its lane. For a
   controlled collider this is the class that would be the barrier's.
 The pair's kinds (controlled or human) come with each class."""
@@ -56,7 +56,12 @@ def classify(row):
     if (collider_lc == 0 and _num(row["victim_speed_mps"]) < STANDING_MPS
             and _num(row["lane_length_m"]) - _num(row["pos_m"]) <= LANE_END_M):
         return "lane_end", pair
-    if victim_lc > 0 and collider_lc == 0:
+    # who came last into the lane: the seconds since each one's last change (none: not in 5 s)
+    victim_since = _num(row.get("victim_since_lane_change_s"))
+    collider_since = _num(row.get("collider_since_lane_change_s"))
+    victim_last = (victim_lc > 0 and collider_lc > 0 and victim_since is not None
+                   and collider_since is not None and victim_since < collider_since)
+    if victim_lc > 0 and (collider_lc == 0 or victim_last):
         return "cut_in", pair
     if collider_lc > 0:
         return "collider_lane_change", pair
