@@ -157,6 +157,16 @@ class HeadTimeGapInTheRun(unittest.TestCase):
         self.assertEqual({s[1] for s in self.samples} - set(human) - {N.CONTROLLED_VTYPE_ID}, set())
 
 
+def run_args(net, **extra):
+    """The C++ run's arguments for 60 s of net at p = 0, as simulation.py gives them, and extra."""
+    return dict(sumo_args=S.sumo_command(net, 1, 60.0, S.TIME_TO_TELEPORT_S),
+                leftmost_lane="%s_%d" % (net.main_edges[0], C.LANES - 1), drive_mode=0,
+                set_speed_mps=S.SET_SPEED_MPS, step_s=S.STEP_S, radar_period_s=S.RADAR_PERIOD_S,
+                min_gap_m=S.MIN_GAP_M, paper_rule_tol_mps=S.PAPER_RULE_TOL_MPS,
+                hard_brake_mps2=S.HARD_BRAKE_MPS2, headway_min_speed_mps=S.HEADWAY_MIN_SPEED_MPS,
+                lead_range_m=250.0, follower_range_m=S.FOLLOWER_RANGE_M, **extra)
+
+
 class HeadEdgesChecked(unittest.TestCase):
     def test_an_edge_not_in_the_network_is_refused(self):
         from middleway_sumo.sumo_fleet import Run
@@ -165,12 +175,7 @@ class HeadEdgesChecked(unittest.TestCase):
         with tempfile.TemporaryDirectory() as work:
             net = N.Network(rds, C.load_westbound_gantries(paths.gantries_csv()), MM_HI, MM_LO, t0, t0 + 60.0)
             net.write(work, 0.0)
-            ok = dict(sumo_args=S.sumo_command(net, 1, 60.0, S.TIME_TO_TELEPORT_S),
-                      leftmost_lane="%s_%d" % (net.main_edges[0], C.LANES - 1), drive_mode=0,
-                      set_speed_mps=S.SET_SPEED_MPS, step_s=S.STEP_S, radar_period_s=S.RADAR_PERIOD_S,
-                      min_gap_m=S.MIN_GAP_M, paper_rule_tol_mps=S.PAPER_RULE_TOL_MPS,
-                      hard_brake_mps2=S.HARD_BRAKE_MPS2, headway_min_speed_mps=S.HEADWAY_MIN_SPEED_MPS,
-                      lead_range_m=250.0, follower_range_m=S.FOLLOWER_RANGE_M, head_tau_s=[1.7])
+            ok = run_args(net, head_tau_s=[1.7])
             Run(**dict(ok, head_edges=list(net.head_edges))).close()   # the network's own edges start
             with self.assertRaises(ValueError) as cm:
                 Run(**dict(ok, head_edges=[net.head_edges[0], "no_such_edge"]))
@@ -188,13 +193,8 @@ class HeadTimeGapPerInterval(unittest.TestCase):
         with tempfile.TemporaryDirectory() as work:
             net = N.Network(rds, C.load_westbound_gantries(paths.gantries_csv()), MM_HI, MM_LO, t0, t0 + 60.0)
             net.write(work, 0.0)
-            sim = Run(sumo_args=S.sumo_command(net, 1, 60.0, S.TIME_TO_TELEPORT_S),
-                      leftmost_lane="%s_%d" % (net.main_edges[0], C.LANES - 1), drive_mode=0,
-                      set_speed_mps=S.SET_SPEED_MPS, step_s=S.STEP_S, radar_period_s=S.RADAR_PERIOD_S,
-                      min_gap_m=S.MIN_GAP_M, paper_rule_tol_mps=S.PAPER_RULE_TOL_MPS,
-                      hard_brake_mps2=S.HARD_BRAKE_MPS2, headway_min_speed_mps=S.HEADWAY_MIN_SPEED_MPS,
-                      lead_range_m=250.0, follower_range_m=S.FOLLOWER_RANGE_M,
-                      head_edges=list(net.head_edges), head_tau_s=schedule, head_interval_s=interval_s)
+            sim = Run(**run_args(net, head_edges=list(net.head_edges), head_tau_s=schedule,
+                                 head_interval_s=interval_s))
             try:
                 for _ in range(599):
                     t = sim.advance()
