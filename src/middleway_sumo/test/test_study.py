@@ -533,6 +533,8 @@ class RunRefusesBadParameters(unittest.TestCase):
                            ({"head_edges": ["m1"], "head_tau_s": [1.7], "head_interval_s": math.nan},
                             "head_interval_s"),
                            ({"head_edges": ["m1"], "head_tau_s": [1.7], "head_interval_s": 0.0}, "head_interval_s"),
+                           ({"head_edges": ["m1"], "head_tau_s": [1.7], "head_interval_s": math.inf},
+                            "head_interval_s"),
                            ({"head_tau_s": [1.7]}, "head_tau_s without head_edges")):
             with self.assertRaises(ValueError, msg=str(extra)) as cm:
                 Run(**dict(ok, **extra))
