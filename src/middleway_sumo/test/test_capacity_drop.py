@@ -14,6 +14,7 @@ capacity is the measured queue discharge. Expectations from outside the code und
 - read back from SUMO at 1 Hz during a run: every human driver on a head edge has that time
   gap, every one elsewhere on the main line the vType's 1.2 s, a controlled vehicle its vType's
   own (SUMO's default 1 s) wherever it is, and every vehicle keeps its vType."""
+import dataclasses
 import math
 import os
 import tempfile
@@ -157,35 +158,32 @@ class HeadTimeGapInTheRun(unittest.TestCase):
         self.assertEqual({s[1] for s in self.samples} - set(human) - {N.CONTROLLED_VTYPE_ID}, set())
 
 
-def run_args(net, **extra):
-    """The C++ run's arguments for 60 s of net at p = 0, as simulation.py gives them, and extra."""
-    return dict(sumo_args=S.sumo_command(net, 1, 60.0, S.TIME_TO_TELEPORT_S),
-                leftmost_lane="%s_%d" % (net.main_edges[0], C.LANES - 1), drive_mode=0,
-                set_speed_mps=S.SET_SPEED_MPS, step_s=S.STEP_S, radar_period_s=S.RADAR_PERIOD_S,
-                min_gap_m=S.MIN_GAP_M, paper_rule_tol_mps=S.PAPER_RULE_TOL_MPS,
-                hard_brake_mps2=S.HARD_BRAKE_MPS2, headway_min_speed_mps=S.HEADWAY_MIN_SPEED_MPS,
-                lead_range_m=250.0, follower_range_m=S.FOLLOWER_RANGE_M, **extra)
+def open_head_run(net, head_edges, head_tau_s, head_interval_s=C.HEAD_INTERVAL_S):
+    """The run simulation.open_run starts on net (60 s at p = 0), with the head's edges and time
+    gaps given here instead of the fitted ones."""
+    net.head_edges = list(head_edges)
+    net.human = dataclasses.replace(net.human, head_tau_s=tuple(head_tau_s), head_interval_s=head_interval_s)
+    return S.open_run(S.sumo_command(net, 1, 60.0, S.TIME_TO_TELEPORT_S),
+                      "%s_%d" % (net.main_edges[0], C.LANES - 1), 0, 1, net=net)
 
 
 class HeadEdgesChecked(unittest.TestCase):
     def test_an_edge_not_in_the_network_is_refused(self):
-        from middleway_sumo.sumo_fleet import Run
         rds = C.load_rds(paths.rds_csv("2024-07-08"))
         t0 = unix("2024-07-08", 6, 50)
         with tempfile.TemporaryDirectory() as work:
             net = N.Network(rds, C.load_westbound_gantries(paths.gantries_csv()), MM_HI, MM_LO, t0, t0 + 60.0)
             net.write(work, 0.0)
-            ok = run_args(net, head_tau_s=[1.7])
-            Run(**dict(ok, head_edges=list(net.head_edges))).close()   # the network's own edges start
+            own = list(net.head_edges)
+            open_head_run(net, own, [1.7]).close()   # the network's own edges start
             with self.assertRaises(ValueError) as cm:
-                Run(**dict(ok, head_edges=[net.head_edges[0], "no_such_edge"]))
+                open_head_run(net, [own[0], "no_such_edge"], [1.7])
             self.assertIn("head_edges: edge 'no_such_edge' is not in the network", str(cm.exception))
-            Run(**dict(ok, head_edges=list(net.head_edges))).close()   # and the failed start left none open
+            open_head_run(net, own, [1.7]).close()   # and the failed start left none open
 
 
 class HeadTimeGapPerInterval(unittest.TestCase):
     def test_each_interval_its_time_gap_and_none_without_a_drop(self):
-        from middleway_sumo.sumo_fleet import Run
         rds = C.load_rds(paths.rds_csv("2024-07-08"))
         t0 = unix("2024-07-08", 6, 50)
         schedule, interval_s = [1.7, None, 2.3], 20.0
@@ -193,8 +191,7 @@ class HeadTimeGapPerInterval(unittest.TestCase):
         with tempfile.TemporaryDirectory() as work:
             net = N.Network(rds, C.load_westbound_gantries(paths.gantries_csv()), MM_HI, MM_LO, t0, t0 + 60.0)
             net.write(work, 0.0)
-            sim = Run(**run_args(net, head_edges=list(net.head_edges), head_tau_s=schedule,
-                                 head_interval_s=interval_s))
+            sim = open_head_run(net, net.head_edges, schedule, interval_s)
             try:
                 for _ in range(599):
                     t = sim.advance()
