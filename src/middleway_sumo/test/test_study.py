@@ -110,6 +110,13 @@ class Study(unittest.TestCase):
                   "--controller-param: driver/lc_assertive = nan outside [0.1, 10]"),
                  (["--penetration", "0", "--controller-param", "driver/lc_assertive=inf"],
                   "--controller-param: driver/lc_assertive = inf outside [0.1, 10]"),
+                 # whether the driver lets a signalling neighbour in: a gap in [0, the ACC's lead range]
+                 (["--penetration", "0", "--controller-param", "driver/yield_range_m=-1"],
+                  "--controller-param: driver/yield_range_m = -1 outside [0, 250]"),
+                 (["--penetration", "0", "--controller-param", "driver/yield_range_m=251"],
+                  "--controller-param: driver/yield_range_m = 251 outside [0, 250]"),
+                 (["--penetration", "0", "--controller-param", "driver/yield_range_m=nan"],
+                  "--controller-param: driver/yield_range_m = nan outside [0, 250]"),
                  (["--penetration", "0", "--controller-param", "driver/lc_cooperative=1"],
                   "--controller-param: unknown parameter driver/lc_cooperative"),
                  # the human drivers' variant: a ramp driver's lcAssertive after its merge, [0.1, 10]
@@ -192,6 +199,96 @@ class DriverVariant(unittest.TestCase):
         self.assertNotIn("lcAssertive", got["own"]["middleway_d"])
         # the humans keep their own (the speed field's RMSE choice) either way
         self.assertEqual(got["variant"]["human_d"]["lcAssertive"], got["own"]["human_d"]["lcAssertive"])
+
+    def test_letting_neighbours_in_reaches_the_run_not_the_pipeline(self):
+        # driver/yield_range_m is an argument of the C++ run (SumoFleetConfig::yield_range_m),
+        # neither a pipeline parameter (which the pipeline would refuse) nor a vType attribute
+        from middleway_sumo.core import simulation as S
+        pipeline, vtype, human, run_args = S.split_variant({"driver/yield_range_m": 120.0,
+                                                            "speed_controller/cbf_t_min_s": 1.0})
+        self.assertEqual(run_args, {"yield_range_m": 120.0})
+        self.assertEqual((pipeline, vtype, human), ({"speed_controller/cbf_t_min_s": 1.0}, {}, {}))
+        self.assertEqual(S.variant_error({"driver/yield_range_m": 120.0}), "")
+
+
+class LettingNeighboursIn(unittest.TestCase):
+    """driver/yield_range_m: the nearest vehicle ahead in an adjacent lane whose blinker points
+    into the controlled car's lane, within the range, is the car's lead; one signalling the
+    other way, one out of range, or any with the variant off (0, the car's ACC) is not. A
+    straight 2-lane road, 20 s: a neighbour creeping at 0.1 m/s (its vType's maxSpeed) starts
+    150 m ahead of the car in the other lane, the car at 20 m/s; neither changes lanes, the
+    blinker is set each step (SUMO's signal bits: 1 right, 2 left), no posted limit (set speed 32 m/s).
+    By hand, with the neighbour as lead at gap s < 150 m: u_safe = 0.1 / 2 (s - (2.0 x 20 + 15))
+    + (0.1 - 20) / 2 < -5 m/s^2, below the ACC's floor of -3.5: the car brakes (its warning and
+    the driver's takeover as for any lead) and stays behind it (a stop from 20 m/s at 3.5 m/s^2
+    takes 57 m); without it u_nom = 0.8 (v_ramp - v) >= 0 keeps the car at 20 m/s or above, and
+    it passes the neighbour within 8 s."""
+
+    def drive(self, car_lane, neighbour_lane, signals, yield_range_m):
+        from middleway_sumo.core import env
+        env.setup()
+        import numpy as np
+        from middleway_sumo.core import simulation as S
+        from middleway_sumo.core.network import CONTROLLED_VTYPE_ID
+        with tempfile.TemporaryDirectory() as work:
+            nod, edg, net, rou = (os.path.join(work, n) for n in ("r.nod.xml", "r.edg.xml", "r.net.xml", "r.rou.xml"))
+            with open(nod, "w") as f:
+                f.write('<nodes><node id="a" x="0" y="0"/><node id="b" x="2000" y="0"/></nodes>\n')
+            with open(edg, "w") as f:
+                f.write('<edges><edge id="road" from="a" to="b" numLanes="2" speed="40"/></edges>\n')
+            subprocess.run([env.sumo_binary("netconvert"), "-n", nod, "-e", edg, "-o", net, "--no-warnings", "true"],
+                           check=True, capture_output=True)
+            with open(rou, "w") as f:
+                f.write('<routes><vType id="creep" maxSpeed="0.1" length="4.8"/>\n'
+                        '<vType id="%s" length="4.6" minGap="2.5" accel="2.0" decel="3.5" emergencyDecel="9"/>\n'
+                        '<route id="r" edges="road"/></routes>\n' % CONTROLLED_VTYPE_ID)
+            sumo_args = [env.sumo_binary("sumo"), "-n", net, "-r", rou, "--step-length", str(S.STEP_S),
+                         "--no-step-log", "true", "--no-warnings", "true"]
+            sim = S.open_run(sumo_args, "road_1", S.STYLES["normal"], 1, visible_roads="r:", sampled_roads="",
+                             driver_run_args={"yield_range_m": yield_range_m})
+            try:
+                sim.set_gantries([-1.0])
+                sim.add_vehicle("car", "r", CONTROLLED_VTYPE_ID, str(car_lane), "500", "20")
+                sim.add_vehicle("neighbour", "r", "creep", str(neighbour_lane), "654.8", "0")
+                t = sim.advance()
+                for vid in ("car", "neighbour"):
+                    sim.set_lane_change_mode(vid, 0)
+                speeds, xs = [], []
+                while t < 20.0:
+                    sim.set_signals("neighbour", signals)   # SUMO holds a set signal for one step
+                    t = sim.advance()
+                    _, _, _, states = sim.control(1000.0 + t, np.array([float("nan")]), False, True)
+                    speeds += [v for _, _, v, _ in states]
+                    xs += [x for _, x, _, _ in states]
+                counts = sim.counts
+            finally:
+                sim.close()
+        return speeds, xs, counts
+
+    def test_a_neighbour_signalling_into_the_lane_is_let_in(self):
+        for car_lane, neighbour_lane, signals in ((1, 0, 2), (0, 1, 1)):   # from the right, from the left
+            with self.subTest(car_lane=car_lane, neighbour_lane=neighbour_lane):
+                speeds, xs, counts = self.drive(car_lane, neighbour_lane, signals, 250.0)
+                self.assertLess(max(xs) - xs[0], 150.0 - 4.8)           # stayed behind it
+                self.assertEqual(counts["collisions"], 0)
+                self.assertGreater(counts["yield_steps"], 100)
+
+    def test_no_neighbour_let_in_otherwise(self):
+        for why, args in (("variant off", (1, 0, 2, 0.0)), ("blinker away", (1, 0, 1, 250.0)),
+                          ("blinker away, left lane", (0, 1, 2, 250.0))):
+            with self.subTest(why):
+                speeds, xs, counts = self.drive(*args)
+                self.assertGreaterEqual(min(speeds), 19.9)
+                self.assertGreater(max(xs) - xs[0], 150.0 + 4.6)        # passed it
+                self.assertEqual(counts["yield_steps"], 0)
+
+    def test_only_within_the_range(self):
+        # the gap starts at 147.5 m (150 less the car's minGap 2.5) and closes at 20-24 m/s: above
+        # 100 m for the first 2 s (at most 2 m/s^2 of acceleration), then the car lets it in
+        speeds, xs, counts = self.drive(1, 0, 2, 100.0)
+        self.assertGreaterEqual(min(speeds[:20]), 19.9)
+        self.assertLess(max(xs) - xs[0], 150.0 - 4.8)
+        self.assertGreater(counts["yield_steps"], 100)
 
 
 class CollisionClasses(unittest.TestCase):

@@ -40,6 +40,10 @@ std::string baseType(const std::string& type_id) { return type_id.substr(0, type
 
 namespace {
 
+// SUMO's vehicle signal bits (its TraCI documentation; libsumo has no names for them)
+constexpr int kBlinkerRight = 1 << 0;
+constexpr int kBlinkerLeft = 1 << 1;
+
 bool startsWithOneOf(const std::string& road, const std::string& first_chars) {
   return !road.empty() && first_chars.find(road[0]) != std::string::npos;
 }
@@ -49,6 +53,7 @@ bool startsWithOneOf(const std::string& road, const std::string& first_chars) {
 SumoFleetConfig started(SumoFleetConfig c) {
   middleway::ParamCheck check;
   check.range("lead_range_m", c.lead_range_m, 1.0, 1000.0)
+      .range("yield_range_m", c.yield_range_m, 0.0, 1000.0)
       .range("follower_range_m", c.follower_range_m, 1.0, 1000.0)
       .integer("main_lanes", c.roads.main_lanes, 1, 10)
       .integer("speed_mode_barrier", c.speed_mode_barrier, 0, 63)  // SUMO's speed mode: 6 bits
@@ -249,6 +254,27 @@ void SumoFleetRun::applyHeadTimeGap() {
   }
 }
 
+void SumoFleetRun::letNeighbourIn(const std::string& vid, ms::FleetControlledInput& in) {
+  // SUMO's neighbour queries: mode 2 the left lane's leaders, 3 the right lane's; a left
+  // neighbour signals into this lane with its right blinker, a right one with its left
+  bool let_in = false;
+  for (const int mode : {2, 3}) {
+    const int toward_us = mode == 2 ? kBlinkerRight : kBlinkerLeft;
+    for (const auto& [nid, gap_m] : libsumo::Vehicle::getNeighbors(vid, mode)) {
+      if (gap_m < 0.0 || gap_m > config_.yield_range_m) continue;  // alongside, or too far
+      if (in.leader_valid && in.leader_gap_m <= gap_m) continue;   // the own lead is nearer
+      if ((libsumo::Vehicle::getSignals(nid) & toward_us) == 0) continue;
+      in.leader_valid = true;
+      in.leader_gap_m = gap_m;
+      const auto l = vehicles_.find(nid);
+      in.leader_index = l == vehicles_.end() ? -1 : traffic_of_id_[std::size_t(l->second.id)];
+      in.leader_speed_mps = in.leader_index < 0 ? libsumo::Vehicle::getSpeed(nid) : std::nan("");
+      let_in = true;
+    }
+  }
+  if (let_in) ++counts_.yield_steps;
+}
+
 void SumoFleetRun::control(double stamp_s, const std::vector<double>& limits_mps, bool sample, bool keep_states) {
   if (!open_) throw std::runtime_error("SumoFleetRun: control() after close()");
   const double c0 = cpuNow();
@@ -314,6 +340,7 @@ void SumoFleetRun::control(double stamp_s, const std::vector<double>& limits_mps
       in.leader_index = l == vehicles_.end() ? -1 : traffic_of_id_[std::size_t(l->second.id)];
       if (in.leader_index < 0) in.leader_speed_mps = libsumo::Vehicle::getSpeed(lead.first);
     }
+    if (config_.yield_range_m > 0.0) letNeighbourIn(vid, in);
     const std::pair<std::string, double> fol = libsumo::Vehicle::getFollower(vid, config_.follower_range_m);
     if (!fol.first.empty()) {
       const auto f = vehicles_.find(fol.first);

@@ -64,7 +64,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
                        std::map<std::string, double> merged_lc_params,
                        std::vector<std::string> head_edges, std::vector<std::optional<double>> head_tau_s,
                        double head_interval_s,
-                       double lead_range_m, double follower_range_m,
+                       double lead_range_m, double follower_range_m, double yield_range_m,
                        int speed_mode_barrier, int speed_mode_merge, int run_seed,
                        std::map<std::string, double> controller_params) {
              if (drive_mode < 0 || drive_mode > 2) throw py::value_error("drive_mode must be 0, 1 or 2");
@@ -95,6 +95,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
              c.head_interval_s = head_interval_s;
              c.lead_range_m = lead_range_m;
              c.follower_range_m = follower_range_m;
+             c.yield_range_m = yield_range_m;
              c.speed_mode_barrier = speed_mode_barrier;
              c.speed_mode_merge = speed_mode_merge;
              c.run_seed = run_seed;
@@ -118,6 +119,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
            py::arg("head_edges") = std::vector<std::string>{}, py::arg("head_tau_s") = std::vector<std::optional<double>>{},
            py::arg("head_interval_s") = mw::SumoFleetConfig{}.head_interval_s,
            py::arg("lead_range_m"), py::arg("follower_range_m"),
+           py::arg("yield_range_m") = mw::SumoFleetConfig{}.yield_range_m,
            py::arg("speed_mode_barrier") = mw::SumoFleetConfig{}.speed_mode_barrier,
            py::arg("speed_mode_merge") = mw::SumoFleetConfig{}.speed_mode_merge, py::arg("run_seed") = 1,
            py::arg("controller_params") = std::map<std::string, double>{},
@@ -186,6 +188,7 @@ PYBIND11_MODULE(sumo_fleet, m) {
                                d["arrived_end"] = c.arrived_end;
                                d["travel_time_sum_s"] = c.travel_time_sum_s;
                                d["travel_time_n"] = c.travel_time_n;
+                               d["yield_steps"] = c.yield_steps;
                                return d;
                              })
       .def_property_readonly("cost",
@@ -273,5 +276,8 @@ PYBIND11_MODULE(sumo_fleet, m) {
            py::arg("depart_speed"))
       .def("set_lane_change_mode",
            [](const mw::SumoFleetRun&, const std::string& vid, int mode) { libsumo::Vehicle::setLaneChangeMode(vid, mode); },
-           py::arg("vehicle_id"), py::arg("mode"));
+           py::arg("vehicle_id"), py::arg("mode"))
+      .def("set_signals",
+           [](const mw::SumoFleetRun&, const std::string& vid, int signals) { libsumo::Vehicle::setSignals(vid, signals); },
+           py::arg("vehicle_id"), py::arg("signals"), "SUMO's signal bits, for the next step (SUMO then computes them again)");
 }

@@ -65,6 +65,13 @@ struct SumoFleetConfig {
   std::vector<std::optional<double>> head_tau_s;
   double head_interval_s = 900.0;
   double lead_range_m = 250.0;            // SUMO's leader search (the ACC's lead range)
+  // A design variant of the car's driver: it lets a neighbour in. The nearest vehicle ahead in
+  // an adjacent lane whose blinker points into the car's lane, within this gap (m, SUMO's gap
+  // without minGap), is the car's lead when nearer than its own. 0: never (the car's ACC
+  // ignores blinkers, as the deployed car's does). SUMO's own drivers slow for such a neighbour
+  // (LC2013's cooperation); a controlled car's speed is the fleet's command, which otherwise
+  // leaves them no gap.
+  double yield_range_m = 0.0;
   double follower_range_m = 60.0;         // "directly behind"
   int speed_mode_barrier = 0;             // all of SUMO's checks off: the barrier keeps the gap
   int speed_mode_merge = 31;              // all on
@@ -87,6 +94,7 @@ struct SumoFleetCounts {
   std::uint64_t collisions = 0, teleports = 0, arrived = 0, arrived_end = 0;
   double travel_time_sum_s = 0.0;  // departed and arrived within the run
   std::uint64_t travel_time_n = 0;
+  std::uint64_t yield_steps = 0;   // controlled vehicle-steps whose lead was a neighbour let in
 };
 
 class SumoFleetRun {
@@ -170,6 +178,8 @@ class SumoFleetRun {
   std::unordered_map<std::string, HeadTau> at_head_;  // human drivers at a head time gap
   std::unordered_set<std::string> head_seen_;        // scratch: those on a head edge this step
   void applyHeadTimeGap();
+  // yield_range_m: a neighbour signalling into the lane as the controlled vehicle's lead
+  void letNeighbourIn(const std::string& vid, middleway_sim::FleetControlledInput& in);
   std::vector<Collision> last_collisions_;
   SumoFleetCost cost_;
   SumoFleetCounts counts_;

@@ -66,36 +66,44 @@ def valid_time_to_teleport(s):
 # lcAssertive divides the gap LC2013 requires; its range here (ASSUMED) is a tenth to ten times
 # SUMO's default 1 (the humans' RMSE choice is 3, network.Network).
 DRIVER_PARAMS = {"driver/lc_assertive": ("lcAssertive", 0.1, 10.0)}
+# ... or whether the driver lets in a neighbour that signals into the car's lane: name -> (the
+# C++ run's argument, lowest, highest). yield_range_m (SumoFleetConfig): the nearest such
+# neighbour ahead within this gap is the car's lead; 0, the default, never (the car's ACC
+# ignores blinkers); at most the ACC's lead range, the farthest SUMO's leader is looked for.
+DRIVER_RUN_PARAMS = {"driver/yield_range_m": ("yield_range_m", 0.0, lead_max_range_m)}
 # a variant of the human drivers (corridor.HumanDriver field, range): the model's sensitivity
 HUMAN_PARAMS = {"human/merged_lc_assertive": ("merged_lc_assertive", 0.1, 10.0)}
 
 
 def split_variant(params):
     """A variant -> (the pipeline's params for the C++ run, the driver's vType attributes, the
-    human drivers' HumanDriver fields)."""
-    pipeline, vtype, human = {}, {}, {}
+    human drivers' HumanDriver fields, the driver's arguments of the C++ run)."""
+    pipeline, vtype, human, run_args = {}, {}, {}, {}
     for name, value in (params or {}).items():
         if name in DRIVER_PARAMS:
             vtype[DRIVER_PARAMS[name][0]] = value
+        elif name in DRIVER_RUN_PARAMS:
+            run_args[DRIVER_RUN_PARAMS[name][0]] = value
         elif name in HUMAN_PARAMS:
             human[HUMAN_PARAMS[name][0]] = value
         else:
             pipeline[name] = value
-    return pipeline, vtype, human
+    return pipeline, vtype, human, run_args
 
 
 def variant_error(params):
     """"" when a run accepts this variant, else why not: driver/ and human/ items by the ranges of
-    DRIVER_PARAMS and HUMAN_PARAMS, the rest by the C++ pipeline's own check (its parameters and
-    ranges, as on the car)."""
+    DRIVER_PARAMS, DRIVER_RUN_PARAMS and HUMAN_PARAMS, the rest by the C++ pipeline's own check
+    (its parameters and ranges, as on the car)."""
     from middleway_sumo.sumo_fleet import check_controller_params
     for name, value in sorted((params or {}).items()):
-        for prefix, known in (("driver/", DRIVER_PARAMS), ("human/", HUMAN_PARAMS)):
+        for prefix, known in (("driver/", dict(DRIVER_PARAMS, **DRIVER_RUN_PARAMS)), ("human/", HUMAN_PARAMS)):
             if not name.startswith(prefix):
                 continue
             if name not in known:
                 return "unknown parameter %s (%s: %s)" % (name, prefix[:-1], ", ".join(sorted(known)))
             _, lo, hi = known[name]
+            hi = hi() if callable(hi) else hi
             if not (lo <= value <= hi):   # also false for NaN
                 return "%s = %g outside [%g, %g]" % (name, value, lo, hi)
     return check_controller_params(split_variant(params)[0])
@@ -191,13 +199,14 @@ class PostedLimits:
 
 
 def open_run(sumo_args, leftmost_lane, drive_mode, seed, visible_roads="m:", sampled_roads="m", net=None,
-             controller_params=None):
+             controller_params=None, driver_run_args=None):
     """The C++ run (middleway_sumo.sumo_fleet.Run): starts SUMO with sumo_args; the lane geometry
     (width, lateral position of the leftmost lane) is read from the network. The radar sees the
     vehicles on roads whose id starts with one of visible_roads (the main line "m..." and
     junctions ":...", not the ramps); the 1 Hz metrics sample sampled_roads. net (a corridor
     Network): its acceleration lanes, off-ramps and downstream end. controller_params: a design
-    variant of the pipeline (RunConfig.controller_params)."""
+    variant of the pipeline (RunConfig.controller_params); driver_run_args: of the driver
+    (DRIVER_RUN_PARAMS' arguments, e.g. yield_range_m)."""
     from middleway_sumo.sumo_fleet import Run
     roads = {}
     if net is not None:
@@ -214,7 +223,8 @@ def open_run(sumo_args, leftmost_lane, drive_mode, seed, visible_roads="m:", sam
                headway_min_speed_mps=HEADWAY_MIN_SPEED_MPS, visible_roads=visible_roads,
                sampled_roads=sampled_roads, lead_range_m=lead_max_range_m(), follower_range_m=FOLLOWER_RANGE_M,
                speed_mode_barrier=SPEED_MODE_BARRIER, speed_mode_merge=SPEED_MODE_MERGE, run_seed=seed,
-               controlled_type_prefix=CONTROLLED_VTYPE_ID, controller_params=dict(controller_params or {}), **roads)
+               controlled_type_prefix=CONTROLLED_VTYPE_ID, controller_params=dict(controller_params or {}),
+               **dict(roads, **(driver_run_args or {})))
 
 
 def sumo_command(net, seed, duration_s, time_to_teleport_s):
@@ -244,7 +254,7 @@ def run(cfg: RunConfig, trace=None, progress=None, observer=None):
     why = variant_error(cfg.controller_params)
     if why:
         raise ValueError("controller_params: " + why)
-    pipeline_params, driver_vtype, human_params = split_variant(cfg.controller_params)
+    pipeline_params, driver_vtype, human_params, driver_run_args = split_variant(cfg.controller_params)
     rds = C.load_rds(cfg.rds)
     gantries = C.load_westbound_gantries(cfg.gantries)
     sched = load_schedule(cfg.schedule)
@@ -266,7 +276,7 @@ def run(cfg: RunConfig, trace=None, progress=None, observer=None):
     cost_py = {"metrics_s": 0.0, "setup_s": 0.0}
     step = 0
     sim = open_run(sumo_args, "%s_%d" % (net.main_edges[0], C.LANES - 1), STYLES[cfg.style], cfg.seed, net=net,
-                   controller_params=pipeline_params)
+                   controller_params=pipeline_params, driver_run_args=driver_run_args)
     try:
         sim.set_gantries(list(g_xs))
         cost_py["setup_s"] = CLOCK() - c_start   # network, SUMO's start
