@@ -117,6 +117,8 @@ class Study(unittest.TestCase):
                   "--controller-param: driver/yield_range_m = 251 outside [0, 250]"),
                  (["--penetration", "0", "--controller-param", "driver/yield_range_m=nan"],
                   "--controller-param: driver/yield_range_m = nan outside [0, 250]"),
+                 (["--penetration", "0", "--controller-param", "driver/yield_range_m=inf"],
+                  "--controller-param: driver/yield_range_m = inf outside [0, 250]"),
                  (["--penetration", "0", "--controller-param", "driver/lc_cooperative=1"],
                   "--controller-param: unknown parameter driver/lc_cooperative"),
                  # the human drivers' variant: a ramp driver's lcAssertive after its merge, [0.1, 10]
@@ -600,7 +602,8 @@ class RunRefusesBadParameters(unittest.TestCase):
         bad = [("lead_range_m", math.nan), ("lead_range_m", math.inf), ("lead_range_m", 0.0),
                ("follower_range_m", -math.inf), ("follower_range_m", 2000.0), ("main_lanes", 0),
                ("speed_mode_barrier", 64), ("speed_mode_merge", -1), ("step_s", math.nan),
-               ("set_speed_mps", math.inf), ("driver_reaction_s", -1.0)]
+               ("set_speed_mps", math.inf), ("driver_reaction_s", -1.0), ("yield_range_m", math.nan),
+               ("yield_range_m", math.inf), ("yield_range_m", -1.0)]
         for name, value in bad:
             with self.assertRaises(ValueError, msg="%s = %r" % (name, value)) as cm:
                 Run(**dict(ok, **{name: value}))
